@@ -58,6 +58,11 @@ def build_functions(spec: VehicleSpec) -> tuple[dict[str, ca.Function], dict]:
         out_names.append(f"momentum.angular_{ax}")
         out_units.append("kg m^2/s")
         out_exprs.append(ang_mom[k])
+    units = {d.name: d.unit for d in spec.derived}
+    for name, value in tree.derived.items():
+        out_names.append(name)
+        out_units.append(units[name])
+        out_exprs.append(value)
     outputs = ca.vertcat(*tree.substitute_signals(out_exprs)) if out_exprs else ca.SX(0, 1)
 
     fns = {

@@ -23,6 +23,7 @@ import casadi as ca
 from .. import aero as _aero_models  # noqa: F401  (registers the rotor load models)
 from ..aero.atmosphere import Environment
 from ..aero.wind import NoWind
+from .derived import derived_signals
 from .linsolve import ldl_solve
 from .loads import BodyWrench, LoadContext, load_model_for
 from .tree import KinematicTree
@@ -63,6 +64,7 @@ def _total_wrenches(tree: KinematicTree) -> tuple[dict, list]:
         # gravity along world +z (NED): F'_B = C_OBᵀ [0, 0, m g]  (seed 000, eqs. 26-27)
         wrenches.append(BodyWrench(name, b.R_WB.T @ ca.vertcat(0, 0, b.mass * g), ca.SX.zeros(3)))
     wrenches.extend(tree.joint_wrenches)
+    tree.derived = derived_signals(tree, ctx)
     for load in spec.loads:
         wrenches.extend(load_model_for(load)(load, ctx))
     total = {n: [ca.SX.zeros(3), ca.SX.zeros(3)] for n in tree.body_order}

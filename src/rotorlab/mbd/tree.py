@@ -64,6 +64,7 @@ class KinematicTree:
     free_joints: list[tuple[str, str, int]] = field(default_factory=list)  # (joint, child, q index)
     symbol_values: dict[str, ca.SX] = field(default_factory=dict)
     spring_energy: ca.SX = field(default_factory=lambda: ca.SX(0))
+    derived: dict[str, ca.SX] = field(default_factory=dict)   # derived signals, set with the loads
 
     def substitute_signals(self, exprs: list) -> list:
         """Replace the prescribed-signal placeholders by their expressions in (t, q, u, p)."""

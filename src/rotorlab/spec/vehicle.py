@@ -14,6 +14,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_serializer, field_validator, model_validator
 
 from .body import BodySpec
+from .derived import DerivedSignalSpec
 from .environment import EnvironmentSpec
 from .joints import JointSpec
 from .loads import LoadSpecBase, load_spec_types
@@ -72,6 +73,8 @@ class VehicleSpec(BaseModel):
     inputs: list[InputSpec] = Field(default_factory=list)
     bodies: list[BodySpec] = Field(min_length=1)
     joints: list[JointSpec] = Field(min_length=1)
+    derived: list[DerivedSignalSpec] = Field(
+        default_factory=list, description="Derived signals (mixers, feedback laws, servos) usable by name in loads")
     loads: list[LoadSpecBase] = Field(default_factory=list)
     simulation: SimulationDefaults = Field(default_factory=SimulationDefaults)
 
@@ -104,6 +107,7 @@ class VehicleSpec(BaseModel):
     def _check_vehicle(self):
         symbols = self._check_names()
         self._check_references(symbols)
+        self._check_derived(symbols)
         self._check_tree()
         self._check_inertias()
         return self
@@ -127,31 +131,39 @@ class VehicleSpec(BaseModel):
 
     def _check_references(self, symbols: dict[str, str]) -> None:
         inputs = {i.name for i in self.inputs}
+        derived = {d.name for d in self.derived}
 
-        # every scalar field that holds a name (SymbolRef) must name a parameter or input;
-        # signal fields name inputs only
-        def walk(obj, path: str):
+        # every scalar field that holds a name (SymbolRef) must name a parameter or input (in loads
+        # also a derived signal); signal fields name inputs only
+        def walk(obj, path: str, allowed=symbols):
             if isinstance(obj, SymbolRef):
-                if obj not in symbols:
-                    raise ValueError(f"{path}: {str(obj)!r} is neither a number nor a declared parameter or input")
+                if obj not in allowed:
+                    what = "a declared parameter, input or derived signal" if allowed is not symbols else \
+                        "a declared parameter or input"
+                    if obj in derived:
+                        what += f" ({str(obj)!r} is a derived signal: those may be used in loads only)"
+                    raise ValueError(f"{path}: {str(obj)!r} is neither a number nor {what}")
             elif isinstance(obj, BaseModel):
                 input_fields = ("rate", "accel", "position") if type(obj).__name__.startswith("Input") else ()
                 for key in type(obj).model_fields:
                     val = getattr(obj, key)
                     if key in input_fields and isinstance(val, str) and val not in inputs:
                         raise ValueError(f"{path}.{key}: {val!r} is not a declared input (inputs: {sorted(inputs)})")
-                    walk(val, f"{path}.{key}" if path else key)
+                    walk(val, f"{path}.{key}" if path else key, allowed)
             elif isinstance(obj, dict):
                 for key, val in obj.items():
-                    walk(val, f"{path}.{key}")
+                    walk(val, f"{path}.{key}", allowed)
             elif isinstance(obj, (list, tuple)):
                 for i, val in enumerate(obj):
-                    walk(val, f"{path}[{i}]")
+                    walk(val, f"{path}[{i}]", allowed)
 
         walk(self.gravity, "gravity")
-        for kind in ("bodies", "joints", "loads"):
+        for kind in ("bodies", "joints", "derived"):
             for i, item in enumerate(getattr(self, kind)):
                 walk(item, f"{kind}[{i}]")
+        with_derived = {**symbols, **{n: "derived signal" for n in derived}}
+        for i, item in enumerate(self.loads):
+            walk(item, f"loads[{i}]", with_derived)
 
         bodies = {b.name: b for b in self.bodies}
         for i, j in enumerate(self.joints):
@@ -175,6 +187,28 @@ class VehicleSpec(BaseModel):
             pt = getattr(load, "point", None)
             if isinstance(pt, str) and pt not in bodies[load.body].points:
                 raise ValueError(f"loads[{i}].point: body {load.body!r} has no point {pt!r}")
+
+    def _check_derived(self, symbols: dict[str, str]) -> None:
+        """Derived names are new; each term names a symbol, an earlier derived signal or a joint's state."""
+        joints = {j.name for j in self.joints}
+        earlier: set[str] = set()
+        for i, d in enumerate(self.derived):
+            if d.name in symbols:
+                raise ValueError(f"derived[{i}].name: {d.name!r} is already declared as a {symbols[d.name]}")
+            if d.name in earlier:
+                raise ValueError(f"derived[{i}].name: duplicate derived signal {d.name!r}")
+            for k, term in enumerate(d.terms):
+                ref = term.of
+                if "." in ref:
+                    if ref.split(".", 1)[0] not in joints:
+                        raise ValueError(f"derived[{i}].terms[{k}].of: {ref!r} names no state: "
+                                         f"{ref.split('.', 1)[0]!r} is not a joint (joints: {sorted(joints)})")
+                elif ref not in symbols and ref not in earlier:
+                    later = " (it is declared later: order derived signals so that each uses earlier ones)" \
+                        if any(e.name == ref for e in self.derived) else ""
+                    raise ValueError(f"derived[{i}].terms[{k}].of: {ref!r} is not a parameter, input, earlier "
+                                     f"derived signal or state{later}")
+            earlier.add(d.name)
 
     def _check_tree(self) -> None:
         parent_of: dict[str, tuple[int, str]] = {}

@@ -60,6 +60,23 @@ def test_simulate_with_tabulated_input_file_and_plot(tmp_path):
     assert r.exit_code == 0 and (tmp_path / "again.png").exists()
 
 
+def test_simulate_with_a_multi_column_input_table(tmp_path):
+    """--inputs: one CSV for several inputs (a stick record), linear between samples by default."""
+    csv = tmp_path / "sticks.csv"
+    csv.write_text("time,theta_0,rotor_speed\n0.0,0.02,120\n0.2,0.04,110\n")
+    out = tmp_path / "run.csv"
+    r = run("simulate", "flapping-rotor-demo", "--duration", "0.2", "--dt", "0.001", "--output-dt", "0.1",
+            "--inputs", str(csv), "--out", str(out))
+    assert r.exit_code == 0, r.output
+    res = Result.load(out)
+    np.testing.assert_allclose(res["input.theta_0"], [0.02, 0.03, 0.04], rtol=1e-12)
+    np.testing.assert_allclose(res["input.rotor_speed"], [120, 115, 110], rtol=1e-12)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,aileron\n0,0\n")
+    r = run("simulate", "flapping-rotor-demo", "--inputs", str(bad))
+    assert r.exit_code == 2 and "column 'aileron' is not an input of the model" in " ".join(r.output.split())
+
+
 @pytest.mark.parametrize("args,message", [
     (("simulate", "no-such-vehicle"), "neither a preset"),
     (("simulate", "free-rigid-body", "--set", "mass=heavy"), "'heavy' is not a number"),

@@ -12,9 +12,14 @@ from ..errors import RotorlabWarning
 from .common import console, err_console, handle_errors, load_model, parse_assignments, parse_float
 
 
-def _inputs(model, items: list[str]) -> dict:
-    from ..sim.inputs import Tabulated
+def _inputs(model, items: list[str], table: Path | None = None, interpolation: str = "linear") -> dict:
+    from ..sim.inputs import Tabulated, inputs_from_csv
     out = {}
+    if table is not None:
+        from ..errors import SpecError
+        if not table.exists():
+            raise SpecError(f"--inputs: no such file {table}")
+        out.update(inputs_from_csv(table, model.input_names, interpolation))
     for name, value in parse_assignments(items, "--input").items():
         if name not in model.input_names:
             raise ValueError(f"--input {name}: unknown input; inputs: {', '.join(model.input_names) or '(none)'}")
@@ -42,6 +47,9 @@ def simulate(
     atol: float = typer.Option(1e-10, "--atol", min=0.0, help="Adaptive absolute tolerance"),
     set_: list[str] = typer.Option([], "--set", help="Parameter value PARAM=VALUE [SI] (repeatable)"),
     input_: list[str] = typer.Option([], "--input", help="Input NAME=VALUE [SI] or NAME=FILE.csv (time,value) (repeatable)"),
+    inputs_csv: Path | None = typer.Option(None, "--inputs", help="CSV of inputs: a time column [s] and one column "
+                                           "per input (e.g. a stick record); --input overrides a column"),
+    interpolation: str = typer.Option("linear", "--interpolation", help="Between --inputs samples: linear or zoh"),
     initial: list[str] = typer.Option([], "--initial", help="Initial state STATE=VALUE [SI] (repeatable)"),
     output_dt: float | None = typer.Option(None, "--output-dt", min=0.0, help="Sampling interval of the saved result [s]"),
     out: Path | None = typer.Option(None, "--out", help="Result file: .nc (NetCDF) or .csv"),
@@ -61,7 +69,9 @@ def simulate(
     x0_values = dict(model.spec.simulation.initial_state)
     x0_values.update({k: parse_float(v, f"--initial {k}") for k, v in parse_assignments(initial, "--initial").items()})
     x0 = model.make_state(x0_values)
-    inputs = _inputs(model, input_)
+    if interpolation not in ("linear", "zoh"):
+        raise ValueError(f"--interpolation: expected linear or zoh, got {interpolation!r}")
+    inputs = _inputs(model, input_, inputs_csv, interpolation)
     duration = duration or model.spec.simulation.duration
     long_run = duration / (dt or model.spec.simulation.dt) > 20000
     with warnings.catch_warnings():   # a divergence is reported below, once, as an error line

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import SpecError
 
-__all__ = ["Tabulated", "InputSchedule", "input_schedule"]
+__all__ = ["Tabulated", "InputSchedule", "input_schedule", "inputs_from_csv"]
 
 
 @dataclass(frozen=True)
@@ -71,6 +71,38 @@ class Tabulated:
 
 
 InputValue = Union[float, Callable[[float], float], Tabulated]
+
+
+def inputs_from_csv(path: Union[str, Path], input_names: list[str] | tuple[str, ...],
+                    interpolation: str = "linear") -> dict[str, Tabulated]:
+    """All input columns of a CSV with a ``time`` column [s] (e.g. a pilot's stick record).
+
+    Every other column must name one of ``input_names``; each becomes a :class:`Tabulated`.
+    """
+    import pandas as pd
+    path = Path(path)
+    try:
+        df = pd.read_csv(path, comment="#")
+    except (OSError, ValueError) as err:
+        raise SpecError(f"cannot read input file {path}: {err}") from None
+    if "time" not in df.columns:
+        raise SpecError(f"input file {path}: needs a 'time' column, has {list(df.columns)}")
+    columns = [c for c in df.columns if c != "time"]
+    unknown = [c for c in columns if c not in input_names]
+    if unknown:
+        raise SpecError(f"input file {path}: column {unknown[0]!r} is not an input of the model "
+                        f"(inputs: {', '.join(input_names)})")
+    if not columns:
+        raise SpecError(f"input file {path}: no input columns besides 'time'")
+    out = {}
+    for c in columns:
+        try:
+            out[c] = Tabulated(df["time"].to_numpy(float), df[c].to_numpy(float), interpolation)
+        except ValueError as err:
+            raise SpecError(f"input file {path}, column {c!r}: non-numeric data ({err})") from None
+        except SpecError as err:
+            raise SpecError(f"input file {path}, column {c!r}: {err}") from None
+    return out
 
 
 class InputSchedule:

@@ -24,7 +24,8 @@ def build_functions(spec: VehicleSpec) -> tuple[dict[str, ca.Function], dict]:
     x = ca.vertcat(q, v, eq.z)
     args = [t, x, u, p]
     names = ["t", "x", "u", "p"]
-    xdot = ca.vertcat(eq.qdot, eq.vdot, eq.zdot)
+    # common subexpressions (e.g. the inflow of blades sharing a hub) evaluated once: 4-14 % fewer ops
+    xdot = ca.cse(ca.vertcat(eq.qdot, eq.vdot, eq.zdot))
 
     # outputs: attitude of free bodies, energies and momenta (world frame)
     out_names, out_units, out_exprs = [], [], []

@@ -12,7 +12,9 @@ import scipy.linalg as sla
 
 import rotorlab
 from rotorlab.aero.atmosphere import mars_grc
+from rotorlab.aero.coaxial_loads import single_stream_tube_inflow
 from rotorlab.aero.momentum import coaxial_interference, ideal_hover_power
+from rotorlab.aero.rotor_loads import _gauss, uniform_inflow
 from rotorlab.analysis import TrimTarget, controllability, linearize, modes, trim
 from rotorlab.spec import spec_from_dict
 from rotorlab.spec.io import parse_document
@@ -28,7 +30,7 @@ def preset_dict() -> dict:
     return parse_document(preset_path("mars-helicopter").read_text(encoding="utf-8"), "yaml")
 
 
-def variant(*, zero_drag: bool = False, upper_only: bool = False):
+def variant(*, zero_drag: bool = False, upper_only: bool = False, lower_inflow: str | None = None):
     """The preset, optionally without profile drag (cd0 = cd1 = cd2 = 0) and/or with the coaxial
     load replaced by its upper rotor alone as a ``rotor_disc`` load (same rotor, hub, speed and
     quadrature). The coaxial load computes its upper rotor as isolated (uniform momentum inflow
@@ -36,6 +38,8 @@ def variant(*, zero_drag: bool = False, upper_only: bool = False):
     upper rotor's own thrust and torque."""
     data = preset_dict()
     coax = data["loads"][0]
+    if lower_inflow is not None:
+        coax["lower_inflow"] = lower_inflow
     if zero_drag:
         for rotor in (coax["upper"], coax["lower"]):
             rotor["airfoil"].update(cd0=0.0, cd1=0.0, cd2=0.0)
@@ -177,12 +181,56 @@ def test_pair_induced_power_against_momentum_theory(induced):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "issue criterion 5 %: the pair's induced power 77.16 W is 7.6 % below the ideal torque-balanced "
-    "coaxial value 83.53 W (kappa_int = 1.2657) and 16.9 % below the single-rotor value 92.84 W; the "
-    "load's zonal lower-rotor momentum (independent wake/outer stream tubes) needs less power than "
-    "uniform-loading ideal theory"))
+    "issue criterion 5 %: the pair's induced power 77.16 W (preset, lower_inflow two_zone) is 7.6 % below "
+    "the ideal torque-balanced coaxial value 83.53 W (kappa_int = 1.2657) and 16.9 % below the single-rotor "
+    "value 92.84 W; the load's zonal lower-rotor momentum (independent wake/outer stream tubes) needs less "
+    "power than uniform-loading ideal theory. lower_inflow single_stream_tube (ideal theory's momentum "
+    "relation with this blade's non-uniform BET loading) measured 39.88 W, -53.4 % of its 85.56 W, and "
+    "violates the energy bound (test_single_stream_tube_..._energy_bound), so it is not the preset's choice"))
 def test_pair_induced_power_within_5_percent_of_ideal_coaxial_momentum_theory(induced):
     assert induced["P"] == pytest.approx(induced["P_coaxial"], rel=0.05)
+
+
+def test_single_stream_tube_with_the_preset_blade_violates_the_energy_bound():
+    """Why the preset keeps ``lower_inflow: two_zone`` (docs/mars-helicopter.md). With
+    ``single_stream_tube`` the lower rotor's induced velocity comes from ideal coaxial theory,
+    whose momentum/energy balance assumes uniform disc loading (the part in the wake, a_w = r_c² = ½
+    of the disc, carrying ½ of T_l). The preset's blade (linear twist −0.2 rad) puts its lift outboard
+    of the wake: at the zero-drag trim the inner part carries −16 % of T_l (measured −0.162). The
+    blade-element induced power P = Ω(Q_u + Q_l) then falls below T²/(2 ṁ_l), the least kinetic-energy
+    flux that can carry the momentum flux T with the mass flow ṁ_l = ρA(v_u + v_l) through the lower
+    disc (Cauchy-Schwarz on the far wake): measured P = 39.88 W against 86.02 W (θ_u = 0.1237,
+    θ_l = 0.2203 rad, T_u/T_l = 0.562, κ_model = 0.590). two_zone balances momentum and energy in each
+    zone with the zone's own BET loading, so its power is consistent with its flow (P_zone = T_zone V_zone)."""
+    model = variant(zero_drag=True, lower_inflow="single_stream_tube")
+    res = hover_trim(model)
+    assert res.residual_norm < 1e-8
+    load = model.spec.loads[0]
+    up, lo = load.upper, load.lower
+    omega = model.spec.parameters[0].value
+    rho, area = hub_density(model, res)
+    T_u, Q_u = upper_rotor_loads(variant(zero_drag=True, upper_only=True), res)
+    T_l = MASS * G_MARS - T_u
+    P = 2 * omega * Q_u
+    # the load's lower inflow, rebuilt from its parts (hover: no wake skew, a_w = r_c², w_x = v_u/r_c²)
+    tip = omega * up.radius
+    lam_u = float(uniform_inflow(up, 0.0, 0.0, res.values["theta_upper"]))
+    rc = load.wake_contraction
+    rs, ws = _gauss(lo, load.radial_points)
+    inside = [0.5 * (1 - math.tanh((r - rc) / load.wake_edge_width)) for r in rs]
+    eps = lam_u / rc**2
+    lam_l = float(single_stream_tube_inflow(lo, rs, ws, inside, 0.0, 0.0, eps, rc**2, res.values["theta_lower"]))
+    sa = 0.5 * lo.solidity * lo.airfoil.lift_slope
+    dT = [sa * w * ((res.values["theta_lower"] + lo.twist_at(r)) * r * r - r * (lam_l + eps * g))
+          for r, w, g in zip(rs, ws, inside)]
+    inner_share = sum(d * g for d, g in zip(dT, inside)) / sum(dT)
+    assert inner_share == pytest.approx(-0.162, abs=0.01)
+    mdot = rho * area * tip * (lam_u + lam_l)
+    bound = (MASS * G_MARS) ** 2 / (2 * mdot)
+    assert bound == pytest.approx(86.02, rel=2e-3)
+    assert P == pytest.approx(39.88, rel=2e-3)
+    assert P < 0.5 * bound
+    assert P / ((T_u**1.5 + T_l**1.5) / math.sqrt(2 * rho * area)) < 1
 
 
 # ---------------------------------------------------------------------------------- modes

@@ -14,7 +14,9 @@ import warnings
 import numpy as np
 import pytest
 
+import rotorlab
 from rotorlab.aero.performance import rotor_performance
+from rotorlab.spec import spec_from_dict
 from rotorlab.spec.rotor_io import load_rotor_file
 
 REF = os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "reference")
@@ -66,3 +68,67 @@ def test_coaxial_pair_is_torque_balanced_and_beats_two_isolated_rotors():
     assert np.all(curve["CT_lower"] < curve["CT_upper"])
     assert np.all((0 < curve["FM_coax"]) & (curve["FM_coax"] < 1))
     assert math.isclose(float(curve["torque_imbalance"][0]), 0.0, abs_tol=1e-6)
+
+
+def coaxial_load_curve(lower_inflow: str, radial_points: int = 8):
+    """Torque-balanced hover sweep of the engine's ``rotor_coaxial`` load (not the annular BEMT
+    above) with the Harrington rotor pair: upper collective 1.5-14 deg, lower collective by brentq on
+    the yaw moment, C_T = total thrust and C_P = Ω(Q_u + Q_l) = 2ΩQ_u on one disc (Q_u from an
+    upper-only ``rotor_disc`` rig: the load's upper rotor is isolated)."""
+    from scipy.optimize import brentq
+    perf = load_rotor_file("harrington-rotor-2")
+    R, rho = perf.rotor.radius, perf.density
+    omega = perf.rotor_speed_rpm * 2 * math.pi / 60
+    common = {"rotor_speed": omega, "radial_points": radial_points, "azimuth_points": 12}
+
+    def rig(load):
+        return rotorlab.build_model(spec_from_dict({
+            "name": "harrington-load", "gravity": 0.0,
+            "environment": {"atmosphere": {"model": "constant", "density": rho}},
+            "inputs": [{"name": "tu"}, {"name": "tl"}],
+            "bodies": [{"name": "c", "mass": 100, "inertia": [10, 10, 10]}],
+            "joints": [{"name": "f", "type": "fixed", "parent": "world", "child": "c", "parent_point": [0, 0, -50]}],
+            "loads": [{**load, **common}]}))
+
+    coax = rig({"type": "rotor_coaxial", "body": "c", "upper": perf.rotor.model_dump(),
+                "lower": perf.coaxial.lower.model_dump(), "spacing": perf.coaxial.spacing * R,
+                "wake_contraction": perf.coaxial.wake_contraction, "collective_upper": "tu",
+                "collective_lower": "tl", "lower_inflow": lower_inflow})
+    upper = rig({"type": "rotor_disc", "body": "c", "rotor": perf.rotor.model_dump(), "collective": "tu"})
+    x = coax.default_state()
+    q = rho * math.pi * R**2 * (omega * R) ** 2
+    ct, cp = [], []
+    for tu in np.radians(np.arange(1.5, 14.01, 0.5)):
+        tl = brentq(lambda tl, tu=tu: float(coax.applied_wrenches(0, x, [tu, tl])["c"][1][2]), tu - 0.05, tu + 0.25,
+                    xtol=1e-12)
+        ct.append(-float(coax.applied_wrenches(0, x, [tu, tl])["c"][0][2]) / q)
+        cp.append(-2 * float(upper.applied_wrenches(0, x, [tu, 0.0])["c"][1][2]) * omega / (q * omega * R))
+    return np.array(ct), np.array(cp)
+
+
+@pytest.mark.parametrize("lower_inflow", [
+    pytest.param("two_zone", marks=pytest.mark.xfail(strict=True, reason=(
+        "rotor_coaxial load, lower_inflow two_zone: C_P -14.8 ... +6.7 % (8 Gauss points; -15.8 ... +6.2 % with "
+        "16), beyond 8 % (low by 8.1-14.8 %) at the 8 highest-C_T points; the same load machinery on the single rotor "
+        "(rotor_disc, uniform inflow, no tip loss) is already -3.4 ... -10.0 % against the single-rotor data"))),
+    pytest.param("single_stream_tube", marks=pytest.mark.xfail(strict=True, reason=(
+        "rotor_coaxial load, lower_inflow single_stream_tube: C_P -37.8 ... -10.0 % (8 Gauss points; -38.5 ... "
+        "-10.2 % with 16): ideal theory's uniform-loading momentum with the untwisted blade's outboard BET "
+        "loading (docs/rotors.md)"))),
+])
+def test_coaxial_load_power_within_8_percent_of_harrington(lower_inflow):
+    ct_model, cp_model = coaxial_load_curve(lower_inflow)
+    ct_data, cp_data = harrington("coax")
+    mask = ct_data > 0.002
+    assert ct_model.max() > ct_data.max()
+    err = np.interp(ct_data[mask], ct_model, cp_model) / cp_data[mask] - 1
+    assert np.all(np.abs(err) < 0.08), np.round(100 * err, 1)
+
+
+def test_coaxial_load_single_stream_tube_needs_less_power_than_two_zone():
+    """Measured with the load: at every C_T of the data the single-stream-tube lower rotor needs less
+    power (its outer blades see only the uniform v_l, below two_zone's outer-zone inflow)."""
+    ct_data, _cp = harrington("coax")
+    mask = ct_data > 0.002
+    cp = {k: np.interp(ct_data[mask], *coaxial_load_curve(k)) for k in ("two_zone", "single_stream_tube")}
+    assert np.all(cp["single_stream_tube"] < 0.95 * cp["two_zone"])

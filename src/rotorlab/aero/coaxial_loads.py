@@ -18,6 +18,20 @@ in the common shaft frame S (upper hub at ``hub_point``, lower hub a distance h 
       outer:  T_out = 2 ρ A_out sqrt(V_∥² + (V_c + v_out)²) v_out   (Glauert)
 
   The blade elements then see v_in + w_x inside the wake and v_out outside.
+  This is ``lower_inflow: two_zone`` (the default).
+* Lower rotor, ``lower_inflow: single_stream_tube`` (ideal coaxial momentum theory [1]_ sec. 2.16,
+  generalised to climb, a wake contraction r_c and a displaced wake): one stream tube over the whole
+  lower disc, which takes in the part of the upper wake that crosses the disc (area fraction a_w of
+  the lower disc, :func:`wake_overlap_fraction`; hover: a_w = r_c²) and free air elsewhere, and one
+  uniform induced velocity v_l over the disc. With ε = w_x/(ΩR), λ_l = v_l/(ΩR) (lower tip speed):
+
+      m_w = a_w (λ_c + ε),  m_l = sqrt(μ² + (λ_c + a_w ε + λ_l)²),
+      C_T,l = b + sqrt(b² + m_w ε² (m_l − m_w)),   b = m_l (a_w ε + λ_l) − m_w ε
+
+  (momentum and energy of the tube with uniform disc loading, P_l = T_l × mean through-flow;
+  :func:`single_stream_tube_thrust`), solved jointly with the linear-lift BET thrust of the whole
+  lower blade. The blade elements see v_l + w_x inside the wake and v_l outside. Derivation and
+  the assumptions that differ from two_zone: docs/rotors.md, "Coaxial lower-rotor inflow".
 
 The torque imbalance of the pair is the sum of the two rotor torques (opposite senses), a yaw
 moment on the body. The lower rotor's influence on the upper rotor is neglected (as in the BEMT of
@@ -40,7 +54,8 @@ from ..spec.coaxial_loads import RotorCoaxialLoadSpec
 from ..spec.joints import rotation_matrix
 from .rotor_loads import _gauss, disc_quadrature, ground_effect_factor, uniform_inflow
 
-__all__ = ["rotor_coaxial_load", "zone_inflow"]
+__all__ = ["rotor_coaxial_load", "zone_inflow", "wake_overlap_fraction", "single_stream_tube_thrust",
+           "single_stream_tube_inflow"]
 
 
 def zone_inflow(rotor, rs, ws, weights, mu, lambda_c, theta_0, *, axial: bool, iterations: int = 12):
@@ -77,6 +92,81 @@ def zone_inflow(rotor, rs, ws, weights, mu, lambda_c, theta_0, *, axial: bool, i
         df = 1 - (-k * vt - ct * lam / vt) / (2 * area * vt**2)
         lam_i = lam_i - f / df
     return lam_i
+
+
+def wake_overlap_fraction(offset, r_wake):
+    """Fraction of a unit disc covered by a circle of radius ``r_wake`` ≤ 1 whose centre is
+    ``offset`` ≥ 0 from the disc centre (both in disc radii): the area of the lens over π.
+
+    r_wake² for offset ≤ 1 − r_wake, 0 for offset ≥ 1 + r_wake; C¹ in the offset."""
+    rw = r_wake
+    d = ca.fmax(offset, 1e-9)
+    c1 = ca.fmin(ca.fmax((d**2 + rw**2 - 1) / (2 * d * rw), -1), 1)
+    c2 = ca.fmin(ca.fmax((d**2 + 1 - rw**2) / (2 * d), -1), 1)
+    kite = ca.sqrt(ca.fmax((-d + rw + 1) * (d + rw - 1) * (d - rw + 1) * (d + rw + 1), 0))
+    lens = (rw**2 * ca.acos(c1) + ca.acos(c2) - 0.5 * kite) / math.pi
+    return ca.if_else(offset <= 1 - rw, rw**2, ca.if_else(offset >= 1 + rw, 0.0, lens))
+
+
+def single_stream_tube_thrust(lambda_l, eps, area_wake, lambda_c, mu=0.0):
+    r"""Lower-rotor thrust coefficient C_T,l = T_l/(ρ A (ΩR)²) from ideal coaxial momentum theory
+    with one stream tube over the lower disc and uniform induced inflow ``lambda_l`` = v_l/(ΩR).
+
+    The tube takes in the upper wake over the area fraction ``area_wake`` a_w of the disc, with the
+    extra axial velocity ``eps`` ε = w_x/(ΩR) over the climb inflow ``lambda_c``, and free air over
+    the rest. Mass flows (over ρ A ΩR): m_w = a_w (λ_c + ε) from the wake, m_l = λ_c + a_w ε + λ_l
+    in all (μ: Glauert's resultant, √(μ² + m_l²), a heuristic extension). With the far-wake excess
+    velocity W over λ_c,
+
+    .. math::
+        C_T = m_l W - m_w arepsilon,\qquad C_T (a_warepsilon + \lambda_l) = 	frac12 m_l W^2
+              - 	frac12 m_w arepsilon^2
+
+    (momentum; energy with uniform disc loading, P = T × mean through-flow), so eliminating W,
+    C_T = b + √(b² + m_w ε² (m_l − m_w)), b = m_l (a_w ε + λ_l) − m_w ε. Without wake (a_w = 0) this
+    is C_T = 2 m_l λ_l; in hover with r_c = 1/√2 (a_w = ½, ε = 2λ_u) it is Leishman's (2006,
+    sec. 2.16) lower rotor in the vena contracta.
+    """
+    m_w = area_wake * (lambda_c + eps)
+    m_l = ca.sqrt(mu**2 + (lambda_c + area_wake * eps + lambda_l) ** 2 + 1e-12)
+    b = m_l * (area_wake * eps + lambda_l) - m_w * eps
+    return b + ca.sqrt(ca.fmax(b**2 + m_w * eps**2 * (m_l - m_w), 1e-18))
+
+
+def single_stream_tube_inflow(rotor, rs, ws, weights, mu, lambda_c, eps, area_wake, theta_0, iterations: int = 12):
+    """Uniform induced inflow ratio λ_l of the lower rotor (``lower_inflow: single_stream_tube``):
+    :func:`single_stream_tube_thrust` solved jointly with the linear-lift BET thrust of the whole
+    blade, whose elements see λ_c + λ_l outside the wake and λ_c + ε + λ_l inside it (``weights``:
+    azimuth average of the wake indicator g at the Gauss stations ``rs``, weights ``ws``):
+
+        C_T,BET = (σa/2) Σ w_i [θ(r_i)(r_i² + μ²/2) − r_i (λ_c + ε g_i + λ_l)]
+
+    Newton iterations unrolled in the graph, from the isolated-rotor axial root."""
+    sigma = rotor.solidity
+    a = rotor.airfoil.lift_slope
+    c0 = 0
+    k = 0
+    for r, w, g in zip(rs, ws, weights):
+        theta = theta_0 + rotor.twist_at(r)
+        c0 = c0 + 0.5 * sigma * a * w * (theta * (r * r + mu**2 / 2) - r * (lambda_c + eps * g))
+        k = k + 0.5 * sigma * a * w * r
+    # start: 2 λ (λ_c + λ) = c0 − k λ (the rotor without the upper wake's momentum)
+    b = 2 * lambda_c + k
+    lam = (-b + ca.sqrt(ca.fmax(b**2 + 8 * c0, 0))) / 4
+    for _ in range(iterations):
+        m_w = area_wake * (lambda_c + eps)
+        t = lambda_c + area_wake * eps + lam
+        m_l = ca.sqrt(mu**2 + t**2 + 1e-12)
+        dm_l = t / m_l
+        bb = m_l * (area_wake * eps + lam) - m_w * eps
+        dbb = dm_l * (area_wake * eps + lam) + m_l
+        cc = m_w * eps**2 * (m_l - m_w)
+        dcc = m_w * eps**2 * dm_l
+        root = ca.sqrt(ca.fmax(bb**2 + cc, 1e-18))
+        f = bb + root - (c0 - k * lam)
+        df = dbb + (bb * dbb + 0.5 * dcc) / root + k
+        lam = lam - f / df
+    return lam
 
 
 @register_load_model(RotorCoaxialLoadSpec)
@@ -133,9 +223,16 @@ def rotor_coaxial_load(spec: RotorCoaxialLoadSpec, ctx: LoadContext) -> list[Bod
     th_l = ctx.scalar(spec.collective_lower)
     p_lo_W = body.point_position_W(p_lo)
     kg = ground_effect_factor(-p_lo_W[2], lo.radius) if spec.ground_effect else 1.0
-    lam_in = zone_inflow(lo, rs, ws, frac, mu_l, lam_c_l + w_extra / tip_l, th_l, axial=True) * kg
-    lam_out = zone_inflow(lo, rs, ws, [1 - f for f in frac], mu_l, lam_c_l, th_l, axial=False) * kg
-    v_in, v_out = lam_in * tip_l, lam_out * tip_l
+    if spec.lower_inflow == "single_stream_tube":
+        # one stream tube over the lower disc taking in the part of the upper wake that crosses it
+        d_abs = ca.sqrt(d[0] ** 2 + d[1] ** 2 + 1e-12) / lo.radius
+        a_w = wake_overlap_fraction(d_abs, rc / lo.radius)
+        lam_l = single_stream_tube_inflow(lo, rs, ws, frac, mu_l, lam_c_l, w_extra / tip_l, a_w, th_l) * kg
+        v_in = v_out = lam_l * tip_l
+    else:
+        lam_in = zone_inflow(lo, rs, ws, frac, mu_l, lam_c_l + w_extra / tip_l, th_l, axial=True) * kg
+        lam_out = zone_inflow(lo, rs, ws, [1 - f for f in frac], mu_l, lam_c_l, th_l, axial=False) * kg
+        v_in, v_out = lam_in * tip_l, lam_out * tip_l
 
     def lower_inflow(r, y, c, s):
         g = inside(y, c, s)

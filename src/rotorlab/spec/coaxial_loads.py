@@ -29,6 +29,11 @@ class RotorCoaxialLoadSpec(LoadSpecBase):
     spacing: float = Field(gt=0, description="Distance from the upper to the lower hub along +z_S [m]")
     wake_contraction: float = Field(0.7071067811865476, gt=0, le=1,
                                     description="Radius of the upper wake at the lower rotor, r_c = R_c/R_upper [-]")
+    lower_inflow: Literal["two_zone", "single_stream_tube"] = Field(
+        "two_zone", description="Lower-rotor momentum model: 'two_zone' (inner part in the upper wake and outer part "
+                                "each with its own stream tube and uniform induced velocity) or 'single_stream_tube' "
+                                "(ideal coaxial momentum theory: one stream tube over the whole lower disc that "
+                                "takes in the upper wake, one uniform induced velocity; docs/rotors.md)")
     rotor_speed: Scalar = Field(description="Upper rotor speed Ω_u [rad/s]")
     lower_rotor_speed: Scalar | None = Field(None, description="Lower rotor speed [rad/s] (default: Ω_u)")
     collective_upper: Scalar = Field(0.0, description="Upper collective θ_0u [rad]")

@@ -39,6 +39,9 @@ loads:
     hub_point: upper_hub
     spacing: 0.10
     wake_contraction: 0.7071067811865476
+    # each wake zone of the lower rotor with its own momentum balance (docs/mars-helicopter.md:
+    # ideal single-stream-tube theory assumes uniform disc loading, which these blades do not have)
+    lower_inflow: two_zone
     rotor_speed: rotor_speed
     collective_upper: theta_upper
     collective_lower: theta_lower

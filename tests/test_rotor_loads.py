@@ -250,3 +250,46 @@ def test_bemt_inflow_in_the_disc_load_matches_the_bemt_performance_model():
     # the tip loss costs thrust against the uniform-inflow model
     F_u, _ = bemt_rig("disc", inflow="uniform").applied_wrenches(0.0, model.default_state())["c"]
     assert -F[2] < -F_u[2]
+
+
+def spinning_blade_rig(axis, rotation, blade_rotation, speed_y=V):
+    """One rigid body spinning at OMEGA about ``axis`` of a carrier that moves sideways (world y)
+    at ``speed_y``, carrying one rotor_blade load with its root on the spin axis."""
+    rotor = {**ROTOR, "rotation": rotation}
+    return rotorlab.build_model(spec_from_dict({
+        "name": "spinning-blade", "gravity": 0.0,
+        "bodies": [{"name": "carrier", "mass": 10.0, "inertia": [1, 1, 1]},
+                   {"name": "rotor", "mass": 1.0, "inertia": [0.01, 0.01, 0.02]}],
+        "joints": [{"name": "track", "type": "prescribed", "parent": "world", "child": "carrier",
+                    "parent_point": [0, 0, -50.0],
+                    "motions": [{"kind": "translation", "axis": "y", "coordinate": "s",
+                                 "signal": {"type": "ramp", "rate": speed_y}}]},
+                   {"name": "shaft", "type": "prescribed", "parent": "carrier", "child": "rotor",
+                    "motions": [{"kind": "rotation", "axis": axis, "coordinate": "psi",
+                                 "signal": {"type": "ramp", "rate": OMEGA}}]}],
+        "loads": [{"type": "rotor_blade", "body": "rotor", "rotor": rotor, "rotor_speed": OMEGA,
+                   "collective": THETA, "density": RHO, "inflow": "uniform", "root_point": [0, 0, 0],
+                   "radial_points": 6, "blade_rotation": blade_rotation}],
+    }))
+
+
+def test_blade_rotation_and_rotation_sense_of_rotor_blade_loads():
+    """``blade_rotation`` only re-labels the body axes: a blade along +y of its body (z 90°) a
+    quarter revolution earlier carries, in the body's axes, the default blade's wrench rotated by
+    Rz(90°). ``rotation: -1`` turns the leading edge to −y_b: the same blade spinning about −z is
+    the mirror image (x -> −x) of the +z blade, so F = (−F_x, F_y, F_z) and M = (M_x, −M_y, −M_z)
+    (the torque reverses with the sense; the flight is sideways, along the mirror plane)."""
+    default = spinning_blade_rig("z", 1, [])
+    turned = spinning_blade_rig("z", 1, [{"axis": "z", "angle_deg": 90}])
+    mirror = spinning_blade_rig("-z", -1, [{"axis": "z", "angle_deg": 90}])
+    quarter = (math.pi / 2) / OMEGA
+    Rz90 = np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]])
+    for t in (0.0, 0.013, 0.04):
+        F_a, M_a = default.applied_wrenches(t + quarter, default.default_state())["rotor"]
+        F_b, M_b = turned.applied_wrenches(t, turned.default_state())["rotor"]
+        np.testing.assert_allclose(F_b, Rz90 @ F_a, rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(M_b, Rz90 @ M_a, rtol=1e-10, atol=1e-9)
+        F_c, M_c = mirror.applied_wrenches(t, mirror.default_state())["rotor"]
+        np.testing.assert_allclose(F_c, F_b * [-1, 1, 1], rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(M_c, M_b * [1, -1, -1], rtol=1e-10, atol=1e-9)
+        assert F_b[2] < 0 and abs(M_b[2]) > 0                 # lift up; a torque to reverse

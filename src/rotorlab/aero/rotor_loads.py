@@ -566,18 +566,22 @@ def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrenc
 
 @register_load_model(RotorBladeLoadSpec)
 def rotor_blade_load(spec: RotorBladeLoadSpec, ctx: LoadContext) -> list[BodyWrench]:
-    """Blade-element loads on one spinning blade body (span along its x axis from ``root_point``).
+    """Blade-element loads on one blade of the spinning ``body``: span along x_b of the blade axes
+    b = R_Bb (``blade_rotation``) from ``root_point``, z_b down the shaft, leading edge along s y_b
+    (s = ``rotor.rotation``): U_T = s V·y_b, w = −V·z_b, dF = (f_t s y_b + f_z z_b) dy.
 
-    The induced velocity (down along the blade's +z) comes from the same momentum/BET solution as
-    the disc mode at the blade's own operating point (hub speed and climb rate seen at the blade's
-    root): uniform, or per radial station with ``inflow: bemt``.
+    The induced velocity (down along z_b) comes from the same momentum/BET solution as the disc
+    mode at the blade's own operating point (hub speed and climb rate seen at the blade's root, in
+    blade axes): uniform, or per radial station with ``inflow: bemt``.
     """
     if spec.inflow == "pitt_peters":
         raise BuildError(f"load {spec.name or spec.body!r} (rotor_blade): inflow 'pitt_peters' is implemented for "
                          "rotor_disc loads only; use 'uniform' or 'none'")
     rotor = spec.rotor
+    s = float(rotor.rotation)
     body = ctx.bodies[spec.body]
     root = ca.vertcat(*[ctx.scalar(c) for c in spec.root_point])
+    R_Bb = ca.DM(rotation_matrix(spec.blade_rotation))
     omega = ctx.scalar(spec.rotor_speed)
     R = rotor.radius
     tip = omega * R
@@ -588,7 +592,7 @@ def rotor_blade_load(spec: RotorBladeLoadSpec, ctx: LoadContext) -> list[BodyWre
     wind = getattr(ctx, "wind", None)
     wind_B = body.R_WB.T @ wind(ctx.t, p_W_root) if wind is not None else ca.SX.zeros(3)
     rho = ctx.scalar(spec.density) if spec.density is not None else ctx.air_density(p_W_root)
-    v_air = v_root - wind_B
+    v_air = R_Bb.T @ (v_root - wind_B)
     mu = ca.sqrt(v_air[0] ** 2 + v_air[1] ** 2 + 1e-12) / tip
     lam_c = -v_air[2] / tip
     rs, ws = _gauss(rotor, spec.radial_points)
@@ -601,13 +605,13 @@ def rotor_blade_load(spec: RotorBladeLoadSpec, ctx: LoadContext) -> list[BodyWre
     else:
         v_station = [uniform_inflow(rotor, mu, lam_c, th, ground_factor=ge_factor) * tip] * len(rs)
     wrenches = []
-    ex, ey, ez = ca.DM([1, 0, 0]), ca.DM([0, 1, 0]), ca.DM([0, 0, 1])
+    ex, et, ez = R_Bb[:, 0], s * R_Bb[:, 1], R_Bb[:, 2]        # span, leading edge, down (body axes)
     for r, wgt, v_i in zip(rs, ws, v_station):
         pt = root + r * R * ex
         V = body.point_velocity_B(pt) - wind_B - v_i * ez
-        U_T = ca.dot(V, ey)
-        w = -V[2]
+        U_T = ca.dot(V, et)
+        w = -ca.dot(V, ez)
         f_t, f_z = section_force(rotor, rho, rotor.chord_at(r), U_T, w, th + rotor.twist_at(r))
-        wrenches.append(force_at_point(body, (f_t * ey + f_z * ez) * (wgt * R), pt))
+        wrenches.append(force_at_point(body, (f_t * et + f_z * ez) * (wgt * R), pt))
     return [BodyWrench(spec.body, sum((w.force_B for w in wrenches), ca.SX.zeros(3)),
                        sum((w.torque_B for w in wrenches), ca.SX.zeros(3)))]

@@ -95,10 +95,21 @@ class RotorDiscLoadSpec(_RotorCommon):
 
 @register_load_spec
 class RotorBladeLoadSpec(_RotorCommon):
-    """Blade-element loads on the spinning blade ``body`` (x along the span from the shaft, y to the
-    leading edge, z down); ``root_point`` is where r = 0 (the shaft axis) lies in blade axes."""
+    """Blade-element loads on one blade carried by the spinning ``body``.
+
+    Blade axes b: x_b along the span (outboard from the shaft), z_b down the shaft (thrust along
+    −z_b), y_b = z_b × x_b; the leading edge points along s y_b with s = ``rotor.rotation`` (the
+    blade turns about +z_b for s = +1, about −z_b for s = −1). ``blade_rotation`` is the fixed
+    rotation from the body's axes to the blade axes, R_Bb (default: none, the body's own axes are
+    the blade axes, e.g. a blade body on a flap hinge); with it one rigid rotor body can carry
+    several blades (a teetering rotor: two loads with blade_rotation z ±90°, span along ±y of the
+    rotor). ``root_point`` is where r = 0 (the shaft axis) lies, in body axes."""
 
     type: Literal["rotor_blade"]
     body: str
-    root_point: Vec3 = Field(description="Position of the shaft axis (r = 0) in blade axes [m]")
+    root_point: Vec3 = Field(description="Position of the shaft axis (r = 0) in body axes [m] (the blade "
+                                         "axes when blade_rotation is empty)")
+    blade_rotation: list[AxisAngle] = Field(
+        default_factory=list, description="Fixed rotation R_Bb from body axes to blade axes (x_b span, z_b down "
+                                          "the shaft), applied in order like a joint's parent_rotation")
     pitch_extra: Scalar = Field(0.0, description="Additional pitch of this blade [rad] (e.g. a cyclic input)")

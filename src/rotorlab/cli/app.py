@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from .common import state
+from .compare import compare
 from .info import info
 from .linear import bode_cmd, controllability_cmd, linearize_cmd, modes_cmd
 from .plot import plot
@@ -34,6 +35,7 @@ app.command("modes")(modes_cmd)
 app.command("controllability")(controllability_cmd)
 app.command("bode")(bode_cmd)
 app.command("sweep")(sweep)
+app.command("compare")(compare)
 
 
 def main() -> None:

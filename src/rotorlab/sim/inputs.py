@@ -14,6 +14,18 @@ from ..errors import SpecError
 __all__ = ["Tabulated", "InputSchedule", "input_schedule", "inputs_from_csv"]
 
 
+def _read_time_table(path: Path):
+    """A CSV with a ``time`` column [s] as a DataFrame ('#' starts a comment)."""
+    import pandas as pd
+    try:
+        df = pd.read_csv(path, comment="#")
+    except (OSError, ValueError) as err:
+        raise SpecError(f"cannot read input file {path}: {err}") from None
+    if "time" not in df.columns:
+        raise SpecError(f"input file {path}: needs a 'time' column, has {list(df.columns)}")
+    return df
+
+
 @dataclass(frozen=True)
 class Tabulated:
     """A sampled input u(t): ``interpolation`` 'zoh' (hold the last sample) or 'linear'.
@@ -49,14 +61,8 @@ class Tabulated:
     @classmethod
     def from_csv(cls, path: Union[str, Path], column: str | None = None, interpolation: str = "zoh") -> Tabulated:
         """Read a CSV with a ``time`` column [s] and a value column (``column``, or the only other one)."""
-        import pandas as pd
         path = Path(path)
-        try:
-            df = pd.read_csv(path, comment="#")
-        except (OSError, ValueError) as err:
-            raise SpecError(f"cannot read input file {path}: {err}") from None
-        if "time" not in df.columns:
-            raise SpecError(f"input file {path}: needs a 'time' column, has {list(df.columns)}")
+        df = _read_time_table(path)
         others = [c for c in df.columns if c != "time"]
         if column is None:
             if len(others) != 1:
@@ -79,14 +85,8 @@ def inputs_from_csv(path: Union[str, Path], input_names: list[str] | tuple[str, 
 
     Every other column must name one of ``input_names``; each becomes a :class:`Tabulated`.
     """
-    import pandas as pd
     path = Path(path)
-    try:
-        df = pd.read_csv(path, comment="#")
-    except (OSError, ValueError) as err:
-        raise SpecError(f"cannot read input file {path}: {err}") from None
-    if "time" not in df.columns:
-        raise SpecError(f"input file {path}: needs a 'time' column, has {list(df.columns)}")
+    df = _read_time_table(path)
     columns = [c for c in df.columns if c != "time"]
     unknown = [c for c in columns if c not in input_names]
     if unknown:

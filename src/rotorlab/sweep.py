@@ -556,7 +556,7 @@ def _error_text(err: BaseException) -> str:
 
 
 def _make_point(kinds, index, values) -> SweepPoint:
-    groups = {"parameter": {}, "input": {}, "state": {}}
+    groups = {"parameter": {}, "input": {}, "state": {}, "scenario": {}}
     named = {}
     for (name, kind), value in zip(kinds, values):
         groups[kind][name] = value
@@ -655,7 +655,8 @@ class _Table:
                 self.attrs[name] = dict(ds[name].attrs)
 
 
-def _grid_axes(model, grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+def _grid_axes(model, grid: Mapping[str, Sequence[float]],
+               extra: Mapping[str, Mapping] | None = None) -> tuple[dict[str, np.ndarray], dict[str, str]]:
     if not isinstance(grid, Mapping) or not grid:
         raise SpecError("grid must be a non-empty mapping name -> list of values")
     states = list(model.state_names) + [f"{j}.{a}" for j, _c, _q in model.free_joints for a in ("roll", "pitch", "yaw")]
@@ -668,10 +669,13 @@ def _grid_axes(model, grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np
             kinds[name] = "input"
         elif name in states:
             kinds[name] = "state"
+        elif extra and name in extra:        # an axis the scenario declares (``scenario.axes(model)``)
+            kinds[name] = "scenario"
         else:
             raise SpecError(f"grid: {name!r} is neither a parameter, an input nor a state of {model.name}; "
                             f"parameters: {', '.join(model.parameter_names) or '(none)'}; "
-                            f"inputs: {', '.join(model.input_names) or '(none)'}")
+                            f"inputs: {', '.join(model.input_names) or '(none)'}"
+                            + (f"; scenario axes: {', '.join(extra)}" if extra else ""))
         if name in _RESERVED:
             raise SpecError(f"grid: {name!r} clashes with the Dataset's {', '.join(_RESERVED)} variables")
         try:
@@ -688,11 +692,13 @@ def _grid_axes(model, grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np
     return axes, kinds
 
 
-def _axis_attrs(model, kinds: dict[str, str]) -> dict[str, dict]:
-    units = dict(zip(model.parameter_names, model.parameter_units))
+def _axis_attrs(model, kinds: dict[str, str], extra: Mapping[str, Mapping] | None = None) -> dict[str, dict]:
+    units = {name: str(info.get("units", "")) for name, info in (extra or {}).items()}
+    units.update(zip(model.parameter_names, model.parameter_units))
     units.update(zip(model.input_names, model.input_units))
     units.update(zip(model.state_names, model.state_units))
-    desc = {p.name: p.description for p in model.spec.parameters}
+    desc = {name: str(info.get("description", "")) for name, info in (extra or {}).items()}
+    desc.update({p.name: p.description for p in model.spec.parameters})
     desc.update({i.name: i.description for i in model.spec.inputs})
     out = {}
     for name, kind in kinds.items():
@@ -899,7 +905,8 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
     spec_json = json.dumps(model.spec.model_dump(mode="json", by_alias=True, serialize_as_any=True), sort_keys=True)
     scenario = as_scenario(scenario)
     metrics = tuple(as_metrics(metric))
-    axes, kinds = _grid_axes(model, grid)
+    extra = dict(scenario.axes(model)) if callable(getattr(scenario, "axes", None)) else {}
+    axes, kinds = _grid_axes(model, grid, extra)
     if hasattr(scenario, "check"):
         scenario.check(model, list(axes))
     if hasattr(scenario, "channels"):
@@ -935,7 +942,7 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
     for entry in metrics:
         if isinstance(entry.fn, Metric):
             table.attrs.setdefault(entry.name, {"units": entry.fn.unit(model), "description": entry.fn.description})
-    axis_attrs = _axis_attrs(model, kinds)
+    axis_attrs = _axis_attrs(model, kinds, extra)
     pending = [int(k) for k in np.flatnonzero(table.status.reshape(-1) != STATUS_OK)]
     kinds_t = tuple(kinds.items())
 

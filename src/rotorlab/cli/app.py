@@ -6,7 +6,9 @@ import typer
 
 from .common import state
 from .compare import compare
+from .equations import equations
 from .info import info
+from .joint_study import joint_study
 from .linear import bode_cmd, controllability_cmd, linearize_cmd, modes_cmd
 from .plot import plot
 from .presets import presets
@@ -35,6 +37,8 @@ app.command("modes")(modes_cmd)
 app.command("controllability")(controllability_cmd)
 app.command("bode")(bode_cmd)
 app.command("sweep")(sweep)
+app.command("equations")(equations)
+app.command("joint-study")(joint_study)
 app.command("compare")(compare)
 
 

@@ -1,0 +1,105 @@
+"""Joint-position study (seed 001, sec. IV) on the coaxial-fixed-pitch preset: physics of the periodic
+response to a driven tilt, its linear cross-check, and the sweep machinery."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import rotorlab
+from rotorlab.analysis.joint_position import (
+    JointPositionScenario,
+    hover_mode_estimate,
+    joint_position_study,
+    linear_response,
+    quasi_static_ratio,
+    summarize,
+)
+from rotorlab.errors import SpecError
+
+
+@pytest.fixture(scope="module")
+def coaxial():
+    return rotorlab.load("coaxial-fixed-pitch")
+
+
+@pytest.fixture(scope="module")
+def scenario(coaxial):
+    return JointPositionScenario.for_vehicle(coaxial.name)
+
+
+@pytest.mark.parametrize("frequency", [0.01, 0.0672, 0.3, 1.0])
+def test_time_domain_amplitude_matches_linear_frequency_response(coaxial, scenario, frequency):
+    # a = 1e-4 rad: the orbit is linear to O(a^2); at the resonance (0.0672 Hz, ratio ~18 at d = 0.2 m)
+    # the cubic terms of the rotor loads change the amplitude by ~2.5e-4 (measured), elsewhere < 1e-5
+    r = scenario.response(coaxial, frequency, {"d": 0.2})
+    assert r.success, r.message
+    assert r.ratio == pytest.approx(r.ratio_linear, rel=1e-3)
+    assert math.remainder(r.phase - r.phase_linear, 2 * math.pi) == pytest.approx(0.0, abs=1e-3)
+
+
+def test_periodic_orbit_does_not_depend_on_the_shooting_guess(coaxial, scenario):
+    # the linearization only steers the Newton iteration: starting from hover reaches the same orbit
+    a = scenario.response(coaxial, 0.1, {"d": 0.5})
+    b = JointPositionScenario.for_vehicle(coaxial.name, guess="hover").response(coaxial, 0.1, {"d": 0.5})
+    assert a.success and b.success
+    assert b.amplitude == pytest.approx(a.amplitude, rel=1e-5)
+
+
+@pytest.mark.parametrize("d", [0.0, 0.2, 0.693])
+def test_low_frequency_ratio_matches_quasi_static_balance(coaxial, d):
+    # thrust vertical (frame pitch -delta) corrected by the drag of the drift that balances m_B g d delta
+    g0 = linear_response(coaxial, [1e-4], {"d": d})[0]
+    assert g0.real == pytest.approx(quasi_static_ratio(coaxial, {"d": d}), rel=5e-3)
+    assert abs(g0.imag) < 0.02 * abs(g0.real)
+
+
+def test_resonance_is_the_hover_oscillation_and_does_not_move_with_d(coaxial):
+    f = np.geomspace(0.02, 0.3, 600)
+    est = hover_mode_estimate(coaxial, {"d": 0.2})
+    # omega_0^2 = g M_u / -M_q (Padfield 4.3.1) against the eigenvalues 0.0658 / 0.0674 Hz: within 4 %
+    assert est.frequency == pytest.approx(est.eigenvalue.imag / (2 * math.pi), rel=0.04)
+    assert est.growth > 0 and est.eigenvalue.real > 0              # unstable, as the time domain shows
+    peaks = [f[np.argmax(np.abs(linear_response(coaxial, f, {"d": d})))] for d in (0.1, 0.4, 0.9)]
+    for fp in peaks:
+        assert fp == pytest.approx(est.frequency, rel=0.04)
+    assert max(peaks) - min(peaks) < 1e-3                         # locked vehicle independent of d
+    assert hover_mode_estimate(coaxial, {"d": 0.7}).eigenvalue == pytest.approx(est.eigenvalue, rel=1e-9)
+
+
+def test_peak_amplitude_grows_with_d_as_the_thrust_moment(coaxial):
+    # the resonant excitation is the thrust moment m_B g d delta about G: the peak is ~linear in d
+    f = np.geomspace(0.05, 0.09, 400)
+    peak = np.array([np.max(np.abs(linear_response(coaxial, f, {"d": d}))) for d in (0.1, 0.2, 0.4)])
+    assert np.all(np.diff(peak) > 0)
+    assert peak[2] / peak[0] == pytest.approx(4.0, rel=0.05)
+
+
+def test_reduced_grid_through_the_sweep_serial_and_pool_identical(coaxial, tmp_path):
+    positions, freqs = (0.1, 0.5), (0.05, 0.0672, 0.2)
+    serial = joint_position_study(coaxial, positions, freqs, "serial", out=tmp_path / "s.nc")
+    pool = joint_position_study(coaxial, positions, freqs, workers=2)
+    assert (serial["status"] == "ok").all() and (pool["status"] == "ok").all()
+    for name in ("amplitude", "phase", "amplitude_linear", "residual"):
+        np.testing.assert_array_equal(serial[name].values, pool[name].values)
+    assert serial["frequency"].attrs["kind"] == "scenario" and serial["frequency"].attrs["units"] == "Hz"
+    s = summarize(serial)
+    assert s.optimal_position == 0.1
+    assert np.all(s.peak_frequency == 0.0672)
+    assert s.max_relative_difference < 1e-3
+
+
+def test_scenario_refuses_a_grid_without_frequency_and_a_swept_complement(coaxial, scenario):
+    with pytest.raises(SpecError, match="frequency"):
+        rotorlab.sweep(coaxial, {"d": [0.1]}, scenario, "final:base.z", "serial", progress=False)
+    with pytest.raises(SpecError, match="set from d"):
+        rotorlab.sweep(coaxial, {"d": [0.1], "l": [0.9], "frequency": [0.1]}, scenario, "final:base.z",
+                       "serial", progress=False)
+
+
+def test_benchmark_quick_run_prints_its_table():
+    from test_benchmarks_run import run_quick
+    out = run_quick("joint_position.py")
+    assert "results identical across executors: yes" in out and "paper:" in out

@@ -50,6 +50,7 @@ def equations(vehicle: str = typer.Argument(..., help="Preset name or YAML/TOML 
     eq = reduced_equations_sympy(model, symbolic_loads=not model_loads, simplify=simplify)
     text = render(eq, latex=latex)
     if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(text + "\n", encoding="utf-8")
         typer.echo(f"wrote {out}")
     else:

@@ -6,6 +6,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Union
 
+from .figure_file import pyplot, save_figure
+
 __all__ = ["plot_comparison"]
 
 
@@ -27,10 +29,7 @@ def plot_comparison(comparison, channels: Sequence[str] | None = None, out: Unio
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-    if out is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = pyplot(out is not None)
 
     channels = list(channels or comparison.channels)
     missing = [c for c in channels if c not in comparison.channels]
@@ -62,9 +61,4 @@ def plot_comparison(comparison, channels: Sequence[str] | None = None, out: Unio
     fig.suptitle(title or f"{comparison.model_name} against {Path(str(comparison.metadata.get('log', 'log'))).name}"
                  f"{status}", fontsize=10)
     fig.tight_layout()
-    if out is not None:
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, dpi=120)
-        plt.close(fig)
-    return fig
+    return save_figure(fig, out)

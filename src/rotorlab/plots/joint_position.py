@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .figure_file import save_figure
+
 __all__ = ["plot_amplitude_vs_frequency", "plot_peak_vs_position", "plot_joint_study"]
 
 _FREQ = "frequency"
@@ -77,6 +79,4 @@ def plot_joint_study(ds, out=None, *, curve=None, degrees: bool = True):
     plot_amplitude_vs_frequency(ds, ax1, degrees=degrees)
     plot_peak_vs_position(ds, ax2, degrees=degrees, curve=curve)
     fig.tight_layout()
-    if out is not None:
-        fig.savefig(out)
-    return fig
+    return save_figure(fig, out)

@@ -8,6 +8,8 @@ from typing import Union
 
 import numpy as np
 
+from .figure_file import pyplot, save_figure
+
 __all__ = ["plot_result", "default_channels"]
 
 
@@ -24,10 +26,7 @@ def plot_result(result, channels: Sequence[str] | None = None, out: Union[str, P
                 title: str | None = None):
     """One panel per channel (shared time axis), units on each axis. Returns the figure;
     saves it to ``out`` (PNG, PDF or SVG by suffix) when given."""
-    import matplotlib
-    if out is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = pyplot(out is not None)
 
     channels = list(channels or default_channels(result))
     missing = [c for c in channels if c not in result]
@@ -47,9 +46,4 @@ def plot_result(result, channels: Sequence[str] | None = None, out: Union[str, P
     status = "" if result.success else f"  (stopped: {result.message[:60]})"
     fig.suptitle(title or f"{result.metadata.get('model', '')}{status}", fontsize=10)
     fig.tight_layout()
-    if out is not None:
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, dpi=120)
-        plt.close(fig)
-    return fig
+    return save_figure(fig, out)

@@ -11,9 +11,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 import rotorlab
+from rotorlab.analysis import linearize
 from rotorlab.analysis.trim import TrimTarget, trim
+from rotorlab.model import build_model
 
 PRESET = "coaxial-fixed-pitch"
 
@@ -84,6 +87,12 @@ class Config:
         self.R_AC = np.array([0.0, 0.0, self.l])
         # Ω'_BA in A axes: Ω̃'_BA = C_ABᵀ... = C_BAᵀ dC_BA/dt for C_BA = Ry(θ) Rx(φ)
         self.W_BA = np.array([self.phi_dot, np.cos(self.phi) * self.theta_dot, -np.sin(self.phi) * self.theta_dot])
+        # the mechanisms' accelerations (inputs): V̇'_BC and Ω̇'_BA (A axes, the derivative of W_BA)
+        th_dd, ph_dd = ui["tilt_pitch_accel"], ui["tilt_roll_accel"]
+        self.V_BC_dot = np.array([ui["x_shift_accel"], ui["y_shift_accel"], 0.0])
+        cp, sp_ = np.cos(self.phi), np.sin(self.phi)
+        self.W_BA_dot = np.array([ph_dd, -sp_ * self.phi_dot * self.theta_dot + cp * th_dd,
+                                  -cp * self.phi_dot * self.theta_dot - sp_ * th_dd])
 
     def R_tilde(self):                                                               # eq. (27)
         return skew(self.R_AC) @ self.C_AB - self.C_AB @ skew(self.R_BC)
@@ -103,6 +112,24 @@ class Config:
         J_A, J_B = self.J_A * np.eye(3), self.J_B * np.eye(3)
         return np.block([[M_A + M_B, self.C_AB.T @ M_A @ Rt],
                          [Rt.T @ M_A @ self.C_AB, Rt.T @ M_A @ Rt + self.C_AB.T @ J_A @ self.C_AB + J_B]])
+
+    def f_S(self, F_A, N_A, F_B, N_B):
+        """Eqs. (24)-(26), derived again from (7) with (14), (15), (19) (docs/coaxial-fixed-pitch.md):
+        X = Ω̃'_OA V'_OA + d/dt(H_S) S + d/dt(H_S̄) for the rows of V'_OA, with
+        Ċ_AB = −Ω̃'_BA C_AB and dR̃/dt = R̃_AC Ċ_AB − Ċ_AB R̃_BC − C_AB Ṽ'_BC (R_BC moves at V'_BC)."""
+        C, Rt, W_BA, S_B = self.C_AB, self.R_tilde(), self.W_BA, skew(self.W_BA)
+        J_A, J_B = self.J_A * np.eye(3), self.J_B * np.eye(3)
+        W_OA = C @ self.W_OB + W_BA                                                   # eq. (15)
+        V_OA = C @ self.V_OB + Rt @ self.W_OB + C @ self.V_BC + skew(self.R_AC) @ W_BA  # eq. (19)
+        C_dot = -S_B @ C
+        Rt_dot = skew(self.R_AC) @ C_dot - C_dot @ skew(self.R_BC) - C @ skew(self.V_BC)
+        X = (skew(W_OA) @ V_OA + C_dot @ self.V_OB + Rt_dot @ self.W_OB + C_dot @ self.V_BC
+             + C @ self.V_BC_dot + skew(self.R_AC) @ self.W_BA_dot)
+        Y = skew(W_OA) @ J_A @ W_OA + J_A @ (C_dot @ self.W_OB + self.W_BA_dot)
+        f1 = C.T @ (F_A - self.M_A * X) + F_B - self.M_B * skew(self.W_OB) @ self.V_OB
+        f2 = (Rt.T @ (F_A - self.M_A * X) + C.T @ (N_A - Y) + N_B
+              - skew(self.W_OB) @ J_B @ self.W_OB)
+        return np.concatenate([f1, f2])
 
     def R_OA_after(self, h):
         """Position of A's centre of mass by eq. (16) after moving for h seconds at the current
@@ -189,6 +216,20 @@ def test_engine_reduced_mass_matrix_equals_seed_001_eq_23_with_27(model, rng):
         np.testing.assert_allclose(m_S, expected, rtol=0, atol=1e-11 * np.abs(expected).max())
 
 
+def test_engine_force_vector_equals_seed_001_eqs_24_26_rederived(model, rng):
+    """f^S of the engine equals eqs. (24)-(26) derived again by hand from (7): the printed (25)-(26)
+    cannot be evaluated as they stand (a skew C̃_AB in (25), M_A J_A products in (26), missing
+    transposes; docs/coaxial-fixed-pitch.md). Random states, mechanism rates and accelerations,
+    masses and distances; the applied wrenches F', N' (rotors and gravity) are the engine's,
+    so this checks the inertial and kinematic terms, which are all of (25)-(26) but the last line."""
+    for _ in range(10):
+        x, u, p = random_point(model, rng)
+        _m_S, f_S = model.reduced_equations(0.0, x, u, p)
+        w = model.applied_wrenches(0.0, x, u, p)
+        expected = Config(model, x, u, p).f_S(*w["mission"], *w["frame"])
+        np.testing.assert_allclose(f_S, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
+
+
 def test_default_inputs_are_a_hover_trim(model):
     """At the default state and inputs (rotor speed 63.46405 rad/s) the state derivative vanishes:
     thrust = 166 kg × g, no moments, torques balanced. The default speed is rounded to 1e-5 rad/s;
@@ -247,3 +288,304 @@ def test_tilting_the_rotor_forward_flies_the_vehicle_forward(model):
     assert res["base.vx"][-1] > 0 and res["base.x"][-1] > 0
     early = res["base.pitch"][np.searchsorted(res.time, 0.1)]
     assert early > 0
+
+
+# ------------------------------------------------------------------------ hover modes (docs: "Hover")
+M_A, M_B, J_UNIT, L_JOINT, D_JOINT, G = 66.0, 100.0, 50.0, 0.206, 0.693, 9.80665
+M_TOTAL = M_A + M_B
+I_PITCH = 2 * J_UNIT + M_A * M_B / M_TOTAL * (L_JOINT + D_JOINT) ** 2     # locked system about its CG
+Z_A_CG = -(L_JOINT + D_JOINT) * M_B / M_TOTAL                             # A's centre of mass from the CG (z)
+Z_B_CG = (L_JOINT + D_JOINT) * M_A / M_TOTAL                              # B's centre of mass from the CG
+
+
+def rotor_load_about_cg(model, u, V=0.0, q=0.0):
+    """Aerodynamic force on the mission unit and moment about the system's centre of mass [N, N m]
+    (B = A axes, mechanisms at rest), the centre of mass moving at V along x and pitching at q."""
+    x = model.make_state({"base.z": -20.0, "base.vx": V + q * Z_B_CG, "base.wy": q})
+    F, N = model.applied_wrenches(0.0, x, u)["mission"]
+    F_aero = F - np.array([0.0, 0.0, M_A * G])
+    return F_aero, N + np.cross([0.0, 0.0, Z_A_CG], F_aero)
+
+
+def test_hover_is_unstable_by_the_classic_hover_oscillation(model):
+    """Hover trim, exact linearization: two unstable oscillatory pairs, the pitch-surge and
+    roll-sway oscillations of a hovering rotorcraft, mixed into two whirls by the small roll-pitch
+    cross-coupling. Independent prediction: the classic 3-state hover model about the centre of
+    mass (u̇ = X_u u + X_q q − g θ, q̇ = M_u u + M_q q, θ̇ = q), with X_u, X_q, M_u static derivatives
+    of the rotor loads (central differences of the engine's applied wrench, not the linearization)
+    and M_q the closed-form damping of two rigid rotors in hover, −2 N_b ρ a c Ω R⁴ (1 − r_0⁴)/16
+    per I_yy (δ(lift) = −½ρacΩy δw with δw = ±q y cos ψ): the coupled pairs average to the
+    3-state pair, and ω ≈ √(g M_u/|M_q|). The instability is speed stability M_u > 0 (the
+    forward-flight pitch-up below) against the rotor's rate damping: g M_u > (−X_u − M_q)(X_u M_q − X_q M_u)."""
+    op = trim(model, TrimTarget()).operating_point
+    ev = linearize(model, op).eigenvalues()
+    osc = ev[ev.imag > np.abs(ev.real)]                               # the two lightly damped pairs
+    assert osc.size == 2 and np.all(osc.real > 0)
+    u = op.u0
+    h = 0.05
+    (F_p, N_p), (F_m, N_m) = rotor_load_about_cg(model, u, V=h), rotor_load_about_cg(model, u, V=-h)
+    X_u, M_u = (F_p[0] - F_m[0]) / (2 * h * M_TOTAL), (N_p[1] - N_m[1]) / (2 * h * I_PITCH)
+    (F_p, N_p), (F_m, N_m) = rotor_load_about_cg(model, u, q=h / 10), rotor_load_about_cg(model, u, q=-h / 10)
+    X_q, M_q_engine = (F_p[0] - F_m[0]) / (2 * h / 10 * M_TOTAL), (N_p[1] - N_m[1]) / (2 * h / 10 * I_PITCH)
+    rotor = model.spec.loads[0].upper
+    omega = u[model.input_names.index("rotor_speed")]
+    M_q = -2 * rotor.blades * 1.225 * rotor.airfoil.lift_slope * rotor.chord * omega * rotor.radius**4 * (
+        1 - rotor.root_cutout**4) / 16 / I_PITCH
+    assert M_q_engine == pytest.approx(M_q, rel=0.02)                  # measured −2.178 vs −2.157
+    assert M_u > 0 and X_u < 0
+    assert G * M_u > (-X_u - M_q) * (X_u * M_q - X_q * M_u)            # Routh: the pair is unstable
+    cubic = np.linalg.eigvals(np.array([[X_u, X_q, -G], [M_u, M_q, 0.0], [0.0, 1.0, 0.0]]))
+    pair = cubic[cubic.imag > 0][0]
+    assert osc.imag.mean() == pytest.approx(pair.imag, rel=0.01)       # 0.4115 vs 0.4133 rad/s
+    assert osc.real.mean() == pytest.approx(pair.real, rel=0.06)       # 0.0272 vs 0.0281 1/s
+    assert osc.imag.mean() == pytest.approx(np.sqrt(G * M_u / -M_q), rel=0.03)
+
+
+# ---------------------------------------- forward flight: a blade-element hand quadrature in numpy
+def bet_grid(rotor, n_r, n_psi):
+    x, w = np.polynomial.legendre.leggauss(n_r)
+    r0 = rotor.root_cutout
+    return (0.5 * (1 - r0) * x + 0.5 * (1 + r0))[:, None], (0.5 * (1 - r0) * w)[:, None], \
+        (2 * np.pi * np.arange(n_psi) / n_psi)[None, :]
+
+
+def pitch_at(rotor, theta_75, r):
+    return theta_75 + rotor.twist * (r - 0.75)
+
+
+def blade_element_loads(rotor, rho, theta_75, omega, V, downwash, n_r, n_psi):
+    """Force and moment about the hub [N, N m] of a rigid rotor (hub axes: x forward, y right,
+    z down, the shaft along z) moving at V along x in still air, summed over its blades at n_psi
+    azimuths ψ (from aft, in the rotation sense) and n_r Gauss stations. The section at (x, y)
+    moves at Ω in the rotation sense plus V; ``downwash(x, y)`` [m/s] goes down through the disc;
+    lift ⟂ and drag ∥ to the resulting relative wind, C_l = a α, C_d = c_d0 + c_d2 α²."""
+    r, w_r, psi = bet_grid(rotor, n_r, n_psi)
+    s, y = float(rotor.rotation), r * rotor.radius
+    px, py = -y * np.cos(psi), -s * y * np.sin(psi)                     # section position
+    tx, ty = -s * py / y, s * px / y                                     # unit direction of its motion
+    U_T = omega * y + V * tx                                             # head-on speed of the air
+    w = downwash(px, py)
+    phi = np.arctan2(w, U_T)
+    alpha = pitch_at(rotor, theta_75, r) - phi
+    q = 0.5 * rho * (U_T**2 + w**2) * rotor.chord
+    lift, drag = q * rotor.airfoil.lift_slope * alpha, q * (rotor.airfoil.cd0 + rotor.airfoil.cd2 * alpha**2)
+    up, back = lift * np.cos(phi) - drag * np.sin(phi), lift * np.sin(phi) + drag * np.cos(phi)
+    k = rotor.blades / n_psi * w_r * rotor.radius
+    fx, fy, fz = -back * tx * k, -back * ty * k, -up * k
+    F = np.array([fx.sum(), fy.sum(), fz.sum()])
+    M = np.array([(py * fz).sum(), (-px * fz).sum(), (px * fy - py * fx).sum()])
+    return F, M
+
+
+def momentum_inflow(rotor, theta_75, mu, g=None, extra=0.0, axial=False, n_r=8):
+    """Uniform induced inflow ratio λ_i [-] over the part of the disc with azimuth-averaged weight g
+    at the Gauss stations: momentum T = 2ρA_z V' v_i (V' = √(μ² + λ_i²) Glauert, or extra + λ_i
+    axially, for a zone inside a wake of extra axial inflow ratio ``extra``) balanced with the linear
+    blade-element thrust of the zone, (σa/2) Σ w g [θ(r)(r² + μ²/2) − λ r]. The zone's area A_z is
+    that of its blade annulus, Σ w g 2r πR²; g None: the whole rotor, whose momentum is taken over
+    the whole disc, A_z = πR² (as the engine does: the zones of the lower rotor leave out the root
+    cut-out, the isolated rotor does not)."""
+    r, w_r, _ = bet_grid(rotor, n_r, 1)
+    r, w_r = r[:, 0], w_r[:, 0]
+    sigma = rotor.blades * rotor.chord / (np.pi * rotor.radius)
+    area = 1.0 if g is None else np.sum(w_r * g * 2 * r)
+    g = 1.0 if g is None else g
+
+    def ct(lam):
+        return 0.5 * sigma * rotor.airfoil.lift_slope * np.sum(
+            w_r * g * (pitch_at(rotor, theta_75, r) * (r * r + mu * mu / 2) - lam * r))
+
+    if axial:
+        return brentq(lambda li: ct(extra + li) - 2 * area * (extra + li) * li, 1e-9, 0.5)
+    return brentq(lambda li: ct(li) - 2 * area * np.hypot(mu, li) * li, 1e-9, 0.5)
+
+
+def coaxial_hand_loads(spec, rho, omega, theta_u, theta_l, V, n_r, n_psi, edge=None):
+    """Both rotors of the documented rotor_coaxial model (docs/rotors.md), from scratch: upper
+    rotor in Glauert uniform inflow v_u; its wake, contracted to r_c R with axial speed
+    w = v_u/r_c², is displaced aft by δ = V h/w at the lower rotor; the lower rotor's zone inside it
+    sees v_in + w (axial momentum), the zone outside v_out (Glauert). ``edge``: width of a tanh wake
+    boundary (the engine's smoothing) or None (sharp). Returns a dict of loads about each hub."""
+    up, lo = spec.upper, spec.lower
+    tip = omega * up.radius
+    mu = V / tip
+    v_u = momentum_inflow(up, theta_u, mu, n_r=n_r) * tip
+    F_u, M_u = blade_element_loads(up, rho, theta_u, omega, V, lambda x, y: v_u + 0 * x, n_r, n_psi)
+    r_c = spec.wake_contraction * up.radius
+    w = v_u / spec.wake_contraction**2
+    delta = V * spec.spacing / w
+
+    def inside(x, y):
+        dist = np.hypot(x + delta, y)
+        return (dist < r_c).astype(float) if edge is None else 0.5 * (1 - np.tanh((dist - r_c) / edge))
+
+    r, _, psi = bet_grid(lo, n_r, n_psi)
+    y = r * lo.radius
+    g = inside(-y * np.cos(psi), -float(lo.rotation) * y * np.sin(psi)).mean(axis=1)
+    v_in = momentum_inflow(lo, theta_l, mu, g, extra=w / tip, axial=True, n_r=n_r) * tip
+    v_out = momentum_inflow(lo, theta_l, mu, 1 - g, n_r=n_r) * tip
+
+    def lower_downwash(x, y):
+        g = inside(x, y)
+        return g * (v_in + w) + (1 - g) * v_out
+
+    F_l, M_l = blade_element_loads(lo, rho, theta_l, omega, V, lower_downwash, n_r, n_psi)
+    return dict(F_u=F_u, M_u=M_u, F_l=F_l, M_l=M_l, v_u=v_u, v_in=v_in, v_out=v_out, w=w, delta=delta)
+
+
+@pytest.fixture(scope="module")
+def forward_flight(model):
+    """Engine and hand loads at 5, 10, 15 m/s, level, hover rotor speed and pitch settings."""
+    spec = model.spec.loads[0]
+    p = dict(zip(model.parameter_names, model.default_parameters()))
+    u = model.default_input()
+    omega = u[model.input_names.index("rotor_speed")]
+    hub_u = np.array(model.spec.bodies[1].points["upper_hub"])
+    hub_l = hub_u + [0.0, 0.0, spec.spacing]
+    rows = []
+    for V in (5.0, 10.0, 15.0):
+        x = model.make_state({"base.z": -20.0, "base.vx": V})
+        F, N = model.applied_wrenches(0.0, x, u)["mission"]
+        hand = {}
+        for name, (n_r, n_psi, edge) in {"grid": (spec.radial_points, spec.azimuth_points,
+                                                  spec.wake_edge_width * spec.upper.radius),
+                                         "fine": (48, 360, None)}.items():
+            h = coaxial_hand_loads(spec, p["rho"], omega, p["theta_upper"], p["theta_lower"], V, n_r, n_psi, edge)
+            h["N"] = h["M_u"] + h["M_l"] + np.cross(hub_u, h["F_u"]) + np.cross(hub_l, h["F_l"])
+            h["F"] = h["F_u"] + h["F_l"]
+            hand[name] = h
+        rows.append(dict(V=V, F=F - [0.0, 0.0, M_A * G], N=N, grid=hand["grid"], fine=hand["fine"]))
+    return rows
+
+
+def variant(model, **lower):
+    """The preset with the lower rotor's description changed (e.g. a vanishing chord)."""
+    d = model.spec.model_dump(mode="python")
+    d["loads"][0]["lower"].update(lower)
+    return build_model(type(model.spec).model_validate(d))
+
+
+def test_upper_rotor_in_forward_flight_rolls_to_its_retreating_side_and_does_not_pitch(model):
+    """The upper rotor alone (the lower one given a vanishing chord), hub moving forward: a rigid
+    rotor in uniform inflow. The hand quadrature on the engine's grid gives the same force and hub
+    moment to 1e-7. The lift excess of the advancing side (ψ = 90°, on the left of a rotor turning
+    clockwise seen from above, rotation +1) rolls the rotor right, M_x > 0, by the linear
+    blade-element closed form N_b ½ρac(ΩR)²R² μ ∫ r (θ(r) r − λ/2) dr (within 2 %, the rest is
+    drag and the inflow angle); and it has no pitch moment about its hub: with uniform inflow the
+    lift ½ρac(θU_T² − U_P U_T), U_T = ΩR(r + μ sin ψ), has no cos ψ harmonic."""
+    upper_only = variant(model, chord=1e-9)
+    spec = model.spec.loads[0]
+    rotor = spec.upper
+    p = dict(zip(model.parameter_names, model.default_parameters()))
+    u = model.default_input()
+    omega = u[model.input_names.index("rotor_speed")]
+    hub = np.array(model.spec.bodies[1].points["upper_hub"])
+    for V in (5.0, 10.0, 15.0):
+        F, N = upper_only.applied_wrenches(0.0, upper_only.make_state({"base.z": -20.0, "base.vx": V}), u)["mission"]
+        F = F - [0.0, 0.0, M_A * G]
+        M_hub = N - np.cross(hub, F)
+        tip = omega * rotor.radius
+        mu = V / tip
+        lam = momentum_inflow(rotor, p["theta_upper"], mu)
+        F_hand, M_hand = blade_element_loads(rotor, p["rho"], p["theta_upper"], omega, V,
+                                             lambda x, y, v=lam * tip: v + 0 * x, spec.radial_points, spec.azimuth_points)
+        np.testing.assert_allclose(F, F_hand, rtol=0, atol=1e-7 * np.abs(F_hand).max())
+        np.testing.assert_allclose(M_hub, M_hand, rtol=0, atol=1e-7 * np.abs(M_hand).max())
+        r, w_r, _ = bet_grid(rotor, 64, 1)
+        integral = np.sum(w_r * r * (pitch_at(rotor, p["theta_upper"], r) * r - lam / 2))
+        roll = rotor.blades * 0.5 * p["rho"] * rotor.airfoil.lift_slope * rotor.chord * tip**2 * rotor.radius**2 * mu * integral
+        assert M_hub[0] == pytest.approx(roll, rel=0.02)
+        assert abs(M_hub[1]) < 1e-7 * M_hub[0]          # 6e-7 N m: the lower rotor's 1e-9 m chord
+
+
+def test_forward_flight_pitch_up_is_the_lower_rotor_in_the_skewed_upper_wake(model, forward_flight):
+    """Level flight at 5, 10, 15 m/s, hover rotor speed: the rotors' moment on the mission unit about
+    its centre of mass is nose-up (+y, NED body axes) and grows with speed (47.8, 128.1, 247.9 N m).
+    It is the documented model, not the paper's single-rotor pitch-up (docs/coaxial-fixed-pitch.md):
+    - the hand quadrature of the same model on the engine's 8 × 12 grid gives the same wrench to 1e-6;
+    - in the continuum (48 × 360 points, a sharp wake edge) it is within 12 % (the preset's coarse
+      grid resolves the wake boundary coarsely), and ≥ 85 % of it is the lower rotor's own moment
+      about its hub; the upper rotor has none (test above), the rest is the rotors' H-forces
+      acting above the centre of mass;
+    - that lower-rotor moment is the lift deficit in the upper wake, which the wind sweeps aft by
+      δ = V h/w: the blades' lift per unit disc area drops by N_b ρ a c Ω Δv/(4π) where the inflow
+      is Δv = v_in + w − v_out higher, so the moment is that deficit times the first moment of the
+      wake circle about the hub, (N_b ρ a c Ω/4) Δv r_c² R² δ (within 3 % while the circle is inside
+      the disc, δ ≤ R − r_c R, i.e. at 5 and 10 m/s);
+    - the two counter-rotating rotors' advancing-side rolling moments (≈ 106, 225, 350 N m each)
+      cancel to within 7 % of one of them."""
+    spec = model.spec.loads[0]
+    lo = spec.lower
+    omega = model.default_input()[model.input_names.index("rotor_speed")]
+    pitch = [row["N"][1] for row in forward_flight]
+    assert pitch[0] > 0 and np.all(np.diff(pitch) > 0)
+    for row in forward_flight:
+        grid, fine = row["grid"], row["fine"]
+        np.testing.assert_allclose(row["N"], grid["N"], rtol=0, atol=1e-6 * np.abs(grid["N"]).max())
+        np.testing.assert_allclose(row["F"], grid["F"], rtol=0, atol=1e-6 * np.abs(grid["F"]).max())
+        assert fine["N"][1] > 0 and row["N"][1] == pytest.approx(fine["N"][1], rel=0.12)
+        assert fine["M_u"][1] == pytest.approx(0.0, abs=1e-9 * fine["M_u"][0])
+        assert fine["M_l"][1] > 0.85 * fine["N"][1]
+        if fine["delta"] <= (1 - spec.wake_contraction) * lo.radius:
+            dv = fine["v_in"] + fine["w"] - fine["v_out"]
+            closed = (lo.blades * 1.225 * lo.airfoil.lift_slope * lo.chord * omega / 4 * dv
+                      * (spec.wake_contraction * lo.radius) ** 2 * fine["delta"])
+            assert fine["M_l"][1] == pytest.approx(closed, rel=0.03)
+        assert fine["M_u"][0] > 0 > fine["M_l"][0]
+        assert abs(row["N"][0]) < 0.07 * fine["M_u"][0]
+    assert sum(row["fine"]["delta"] <= (1 - spec.wake_contraction) * lo.radius for row in forward_flight) == 2
+
+
+@pytest.mark.xfail(strict=True, reason="the paper's pitch-up of a single rotor is not in the model: uniform "
+                   "inflow and rigid blades give the upper rotor 0 N m of pitch about its hub at 10 m/s, against "
+                   "237 N m from Drees' longitudinal inflow gradient (docs/coaxial-fixed-pitch.md)")
+def test_each_rotor_alone_pitches_nose_up_in_forward_flight(model):
+    """Seed 001, section II: relative wind 'causes imbalance of lift force on the disc' that lifts the
+    nose. For one rigid rotor the standard cause is the longitudinal inflow gradient (more inflow at
+    the rear of the disc: Drees, λ = λ_0 (1 + κ_x r cos ψ − 2μ r sin ψ), κ_x = 4/3 (1 − cos χ −
+    1.8 μ²)/sin χ, χ = atan(μ/λ_0)); with flapping blades, the advancing side's excess lift flaps the
+    disc back 90° later. The hand quadrature with Drees' inflow gives the upper rotor +237 N m about
+    its hub at 10 m/s (192 and 215 N m at 5 and 15 m/s); the model gives 0."""
+    upper_only = variant(model, chord=1e-9)
+    spec = model.spec.loads[0]
+    rotor = spec.upper
+    p = dict(zip(model.parameter_names, model.default_parameters()))
+    u = model.default_input()
+    omega, V = u[model.input_names.index("rotor_speed")], 10.0
+    tip = omega * rotor.radius
+    mu = V / tip
+    lam = momentum_inflow(rotor, p["theta_upper"], mu)
+    chi = np.arctan2(mu, lam)
+    k_x = 4 / 3 * (1 - np.cos(chi) - 1.8 * mu**2) / np.sin(chi)
+    sense = float(rotor.rotation)
+    _F, M_drees = blade_element_loads(rotor, p["rho"], p["theta_upper"], omega, V,
+                                      lambda x, y: lam * tip * (1 - k_x * x / rotor.radius + 2 * mu * sense * y / rotor.radius),
+                                      48, 360)
+    assert M_drees[1] == pytest.approx(237.1, rel=0.01)
+    hub = np.array(model.spec.bodies[1].points["upper_hub"])
+    F, N = upper_only.applied_wrenches(0.0, upper_only.make_state({"base.z": -20.0, "base.vx": V}), u)["mission"]
+    M_hub = N - np.cross(hub, F - [0.0, 0.0, M_A * G])
+    assert M_hub[1] > 0.5 * M_drees[1]
+
+
+def test_shifting_mechanism_trims_the_pitch_up_out_of_level_forward_flight(model):
+    """Seed 001, section II: the shift of the frame unit 'is used for canceling out the pitch-up
+    moment in forward flight'. Trim at 5, 10, 15 m/s with the frame unit level (base.pitch = 0, no
+    roll tilt), free rotor speed, shift and pitch tilt; yaw is left out (a common rotor speed gives
+    no yaw control; the torque imbalance grows with speed). The frame unit moves forward of the
+    joint (x_shift < 0), more at higher speed, by the static moment balance about the centre of
+    mass: the thrust T ≈ W along the tilted shaft through C and the rotor moment N_cg cancel when
+    x_shift = −(M/m_B) N_cg/W − d sin θ_tilt (N_cg at the trimmed rotor speed, level, untilted;
+    within 5 %: the tilt changes the rotor's moment a little)."""
+    shifts = []
+    for V in (5.0, 10.0, 15.0):
+        res = trim(model, TrimTarget(airspeed=V), free_inputs=["rotor_speed"],
+                   free_states=["C.x_shift", "C.y_shift", "C.tilt_pitch"],
+                   fixed={"base.pitch": 0.0, "C.tilt_roll": 0.0}, ignore=["base.wz"])
+        shift, tilt = res.values["C.x_shift"], res.values["C.tilt_pitch"]
+        _F, N_cg = rotor_load_about_cg(model, res.u, V=V)
+        expected = -M_TOTAL / M_B * N_cg[1] / (M_TOTAL * G) - D_JOINT * np.sin(tilt)
+        assert shift < 0 and tilt < 0
+        assert shift == pytest.approx(expected, rel=0.05)
+        shifts.append(shift)
+    assert np.all(np.diff(shifts) < 0)

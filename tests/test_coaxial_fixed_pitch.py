@@ -536,36 +536,58 @@ def test_forward_flight_pitch_up_is_the_lower_rotor_in_the_skewed_upper_wake(mod
     assert sum(row["fine"]["delta"] <= (1 - spec.wake_contraction) * lo.radius for row in forward_flight) == 2
 
 
-@pytest.mark.xfail(strict=True, reason="the paper's pitch-up of a single rotor is not in the model: uniform "
-                   "inflow and rigid blades give the upper rotor 0 N m of pitch about its hub at 10 m/s, against "
-                   "237 N m from Drees' longitudinal inflow gradient (docs/coaxial-fixed-pitch.md)")
 def test_each_rotor_alone_pitches_nose_up_in_forward_flight(model):
     """Seed 001, section II: relative wind 'causes imbalance of lift force on the disc' that lifts the
-    nose. For one rigid rotor the standard cause is the longitudinal inflow gradient (more inflow at
+    nose. For one rigid rotor the standard cause is the longitudinal inflow gradient, more inflow at
     the rear of the disc: Drees, λ = λ_0 (1 + κ_x r cos ψ − 2μ r sin ψ), κ_x = 4/3 (1 − cos χ −
-    1.8 μ²)/sin χ, χ = atan(μ/λ_0)); with flapping blades, the advancing side's excess lift flaps the
-    disc back 90° later. The hand quadrature with Drees' inflow gives the upper rotor +237 N m about
-    its hub at 10 m/s (192 and 215 N m at 5 and 15 m/s); the model gives 0."""
-    upper_only = variant(model, chord=1e-9)
+    1.8 μ²)/sin χ, χ = atan(μ/λ_0), selected by ``inflow_distribution: drees`` on a copy of the
+    preset's load (the preset itself keeps uniform inflow, which gives each rotor 0 N m of pitch
+    about its hub: test_upper_rotor_in_forward_flight_rolls_to_its_retreating_side_and_does_not_pitch).
+    Upper rotor alone (lower chord 1e-9): the engine equals the hand quadrature with Drees' inflow on
+    the engine's 8 × 12 grid to 1e-6, +191.6, +237.1, +214.9 N m about its hub at 5, 10, 15 m/s, and
+    the continuum (48 × 360) to 1e-6 as well. Lower rotor alone (upper chord 1e-9): also nose-up,
+    within 15 % of the upper rotor (198, 261, 244 N m: its momentum area is the blade annulus, so its
+    λ_0 is larger), with the opposite roll (counter-rotating: the fore-aft gradient does not depend on
+    the rotation sense, the advancing side does)."""
     spec = model.spec.loads[0]
     rotor = spec.upper
     p = dict(zip(model.parameter_names, model.default_parameters()))
     u = model.default_input()
-    omega, V = u[model.input_names.index("rotor_speed")], 10.0
+    omega = u[model.input_names.index("rotor_speed")]
     tip = omega * rotor.radius
-    mu = V / tip
-    lam = momentum_inflow(rotor, p["theta_upper"], mu)
-    chi = np.arctan2(mu, lam)
-    k_x = 4 / 3 * (1 - np.cos(chi) - 1.8 * mu**2) / np.sin(chi)
-    sense = float(rotor.rotation)
-    _F, M_drees = blade_element_loads(rotor, p["rho"], p["theta_upper"], omega, V,
-                                      lambda x, y: lam * tip * (1 - k_x * x / rotor.radius + 2 * mu * sense * y / rotor.radius),
-                                      48, 360)
-    assert M_drees[1] == pytest.approx(237.1, rel=0.01)
-    hub = np.array(model.spec.bodies[1].points["upper_hub"])
-    F, N = upper_only.applied_wrenches(0.0, upper_only.make_state({"base.z": -20.0, "base.vx": V}), u)["mission"]
-    M_hub = N - np.cross(hub, F - [0.0, 0.0, M_A * G])
-    assert M_hub[1] > 0.5 * M_drees[1]
+    hub_u = np.array(model.spec.bodies[1].points["upper_hub"])
+    hub_l = hub_u + [0.0, 0.0, spec.spacing]
+
+    def drees(**rotors):
+        d = model.spec.model_dump(mode="python")
+        d["loads"][0]["inflow_distribution"] = "drees"
+        for name, change in rotors.items():
+            d["loads"][0][name].update(change)
+        return build_model(type(model.spec).model_validate(d))
+
+    def hub_moment(m, hub, V):
+        F, N = m.applied_wrenches(0.0, m.make_state({"base.z": -20.0, "base.vx": V}), u)["mission"]
+        return N - np.cross(hub, F - [0.0, 0.0, M_A * G])
+
+    upper_only, lower_only = drees(lower={"chord": 1e-9}), drees(upper={"chord": 1e-9})
+    for V, expected in ((5.0, 191.57), (10.0, 237.09), (15.0, 214.86)):
+        mu = V / tip
+        lam = momentum_inflow(rotor, p["theta_upper"], mu)
+        chi = np.arctan2(mu, lam)
+        k_x = 4 / 3 * (1 - np.cos(chi) - 1.8 * mu**2) / np.sin(chi)
+        sense = float(rotor.rotation)
+
+        def downwash(x, y, lam=lam, k_x=k_x, mu=mu, sense=sense):
+            return lam * tip * (1 - k_x * x / rotor.radius + 2 * mu * sense * y / rotor.radius)
+
+        M_up = hub_moment(upper_only, hub_u, V)
+        for n_r, n_psi in ((spec.radial_points, spec.azimuth_points), (48, 360)):
+            _F, M_hand = blade_element_loads(rotor, p["rho"], p["theta_upper"], omega, V, downwash, n_r, n_psi)
+            np.testing.assert_allclose(M_up, M_hand, rtol=0, atol=1e-6 * np.abs(M_hand).max())
+        assert M_up[1] == pytest.approx(expected, abs=0.01)
+        M_lo = hub_moment(lower_only, hub_l, V)
+        assert M_lo[1] > 0 and M_lo[1] == pytest.approx(M_up[1], rel=0.15)
+        assert M_up[0] > 0 > M_lo[0]
 
 
 def test_shifting_mechanism_trims_the_pitch_up_out_of_level_forward_flight(model):

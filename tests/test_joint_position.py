@@ -77,6 +77,25 @@ def test_peak_amplitude_grows_with_d_as_the_thrust_moment(coaxial):
     assert peak[2] / peak[0] == pytest.approx(4.0, rel=0.05)
 
 
+def test_with_the_drees_inflow_gradient_the_resonance_moves_to_the_faster_hover_oscillation(coaxial):
+    """inflow_distribution: drees raises the speed stability M_u (k_x grows from hover), so the hover
+    oscillation, and with it the resonance of the driven tilt, moves from 0.067 Hz to ~0.20 Hz,
+    into the paper's 0.1-0.2 Hz band; the peak still grows with d (no interior optimum).
+    Measured: peak 0.2010 Hz at d >= 0.3 m, eigenvalue 0.255 +- 1.262i (0.2009 Hz)."""
+    spec = coaxial.spec
+    model = rotorlab.build_model(spec.model_copy(
+        update={"loads": [spec.loads[0].model_copy(update={"inflow_distribution": "drees"})]}))
+    f = np.geomspace(0.05, 0.5, 500)
+    est = hover_mode_estimate(model, {"d": 0.5})
+    f_mode = est.eigenvalue.imag / (2 * math.pi)
+    assert est.eigenvalue.real > 0 and 0.1 < f_mode < 0.25
+    assert f_mode > 2.5 * hover_mode_estimate(coaxial, {"d": 0.5}).eigenvalue.imag / (2 * math.pi)
+    peaks = {d: np.abs(linear_response(model, f, {"d": d})) for d in (0.3, 0.5, 0.9)}
+    for d, G in peaks.items():
+        assert f[np.argmax(G)] == pytest.approx(f_mode, rel=0.02), d
+    assert peaks[0.3].max() < peaks[0.5].max() < peaks[0.9].max()
+
+
 def test_reduced_grid_through_the_sweep_serial_and_pool_identical(coaxial, tmp_path):
     positions, freqs = (0.1, 0.5), (0.05, 0.0672, 0.2)
     serial = joint_position_study(coaxial, positions, freqs, "serial", out=tmp_path / "s.nc")

@@ -33,6 +33,12 @@ in the common shaft frame S (upper hub at ``hub_point``, lower hub a distance h 
   lower blade. The blade elements see v_l + w_x inside the wake and v_l outside. Derivation and
   the assumptions that differ from two_zone: docs/rotors.md, "Coaxial lower-rotor inflow".
 
+``inflow_distribution`` (static linear inflow, :func:`rotorlab.aero.inflow.linear_inflow_harmonics`):
+the upper rotor's v_u becomes v_u (1 + g_1c r cos ψ + g_1s r sin ψ); the lower rotor gets the
+linear part added to its own induced velocity, v̄_own r (g_1c cos ψ + g_1s sin ψ), with the disc
+mean v̄_own = ā v_in + (1 − ā) v_out (single_stream_tube: v_l), ā the wake's share of the blade
+annulus, and the skew of its mean through-flow λ_c + ā ε + λ̄_own; the wake excess w_x is unchanged.
+
 The torque imbalance of the pair is the sum of the two rotor torques (opposite senses), a yaw
 moment on the body. The lower rotor's influence on the upper rotor is neglected (as in the BEMT of
 ``aero/coaxial.py``).
@@ -52,6 +58,7 @@ import casadi as ca
 from ..mbd.loads import BodyWrench, LoadContext, force_at_point, register_load_model, torque_on_body
 from ..spec.coaxial_loads import RotorCoaxialLoadSpec
 from ..spec.joints import rotation_matrix
+from .inflow import linear_inflow_harmonics
 from .rotor_loads import _gauss, disc_quadrature, ground_effect_factor, uniform_inflow
 
 __all__ = ["rotor_coaxial_load", "zone_inflow", "wake_overlap_fraction", "single_stream_tube_thrust",
@@ -195,8 +202,19 @@ def rotor_coaxial_load(spec: RotorCoaxialLoadSpec, ctx: LoadContext) -> list[Bod
     lam_c_u = -v_u_S[2] / tip_u
     th_u = ctx.scalar(spec.collective_upper)
     v_u = uniform_inflow(up, mu_u, lam_c_u, th_u) * tip_u
-    F_u, M_u, *_ = disc_quadrature(up, rho, om_u, v_u_S, w_S, (th_u, *cyc),
-                                   lambda r, y, c, s: v_u, spec.radial_points, spec.azimuth_points)
+    dist = spec.inflow_distribution
+    if dist == "uniform":
+        def upper_inflow(r, y, c, s):
+            return v_u
+    else:
+        # static linear inflow about the isolated rotor's momentum v_u (docs/rotors.md)
+        g_1c_u, g_1s_u = linear_inflow_harmonics(dist, v_u_S[0] / tip_u, float(up.rotation) * v_u_S[1] / tip_u,
+                                                 lam_c_u + v_u / tip_u)
+
+        def upper_inflow(r, y, c, s):
+            return v_u * (1 + r * (g_1c_u * c + g_1s_u * s))
+    F_u, M_u, *_ = disc_quadrature(up, rho, om_u, v_u_S, w_S, (th_u, *cyc), upper_inflow,
+                                   spec.radial_points, spec.azimuth_points)
 
     # the contracted upper wake at the lower plane
     V_c = -v_u_S[2]
@@ -234,9 +252,24 @@ def rotor_coaxial_load(spec: RotorCoaxialLoadSpec, ctx: LoadContext) -> list[Bod
         lam_out = zone_inflow(lo, rs, ws, [1 - f for f in frac], mu_l, lam_c_l, th_l, axial=False) * kg
         v_in, v_out = lam_in * tip_l, lam_out * tip_l
 
-    def lower_inflow(r, y, c, s):
-        g = inside(y, c, s)
-        return g * (v_in + w_extra) + (1 - g) * v_out
+    if dist == "uniform":
+        def lower_inflow(r, y, c, s):
+            g = inside(y, c, s)
+            return g * (v_in + w_extra) + (1 - g) * v_out
+    else:
+        # the linear part is added to the lower rotor's own induced velocity, with its disc mean as
+        # λ_0 (the zones' mean unchanged over the disc) and the skew of the mean through-flow
+        # λ_c + ā ε + λ̄_own (ā the wake's share of the blade annulus); the wake excess w_x is not
+        # redistributed
+        annulus = sum(w * 2 * r for r, w in zip(rs, ws))
+        a_bar = sum(w * 2 * r * f for r, w, f in zip(rs, ws, frac)) / annulus
+        v_own = a_bar * v_in + (1 - a_bar) * v_out
+        g_1c_l, g_1s_l = linear_inflow_harmonics(dist, v_l_S[0] / tip_l, s_l * v_l_S[1] / tip_l,
+                                                 lam_c_l + (a_bar * w_extra + v_own) / tip_l)
+
+        def lower_inflow(r, y, c, s):
+            g = inside(y, c, s)
+            return g * (v_in + w_extra) + (1 - g) * v_out + v_own * r * (g_1c_l * c + g_1s_l * s)
 
     # the cyclic inputs are defined in the upper rotor's azimuth; the lower rotor's azimuth runs the
     # other way (e_r,y = −s sin ψ), so the same swashplate tilt is θ_1s → (s_l/s_u) θ_1s for it

@@ -91,7 +91,8 @@ import math
 import casadi as ca
 
 __all__ = ["APPARENT_MASS", "SKEW_COEFFICIENT", "mass_flow_parameters", "skew_vector", "pitt_peters_gain",
-           "pitt_peters_gain_inverse", "pitt_peters_rates"]
+           "pitt_peters_gain_inverse", "pitt_peters_rates", "LINEAR_INFLOW_DISTRIBUTIONS", "linear_inflow_slopes",
+           "linear_inflow_harmonics"]
 
 APPARENT_MASS = (8 / (3 * math.pi), 16 / (45 * math.pi), 16 / (45 * math.pi))
 """Diagonal of M for (λ_0, λ_1s, λ_1c): apparent mass and inertia of an impermeable disc [-]."""
@@ -199,3 +200,53 @@ def pitt_peters_rates(omega, states, forcing, mu_x, mu_y, lam_c):
     g = pitt_peters_gain_inverse(mu_x, mu_y, lam_c, lam[0])
     m_inv = ca.DM([1 / m for m in APPARENT_MASS])
     return omega * m_inv * (c - g @ lam)
+
+
+# ------------------------------------------------------------------ static first-harmonic (linear) inflow
+LINEAR_INFLOW_DISTRIBUTIONS = ("uniform", "drees", "coleman", "pitt_peters_static")
+"""Values of the loads' ``inflow_distribution`` field."""
+
+
+def linear_inflow_slopes(distribution: str, mu, lam):
+    r"""Static linear inflow λ_i(r, ψ_w) = λ_0 (1 + k_x r cos ψ_w + k_y r sin ψ_w), ψ_w the azimuth from
+    the downstream direction (in the rotation sense, 90° on the advancing side): returns
+    (k_x/μ, k_y/μ) [-], smooth through hover (μ → 0), for the wake skew χ = atan(μ/λ), λ the total
+    inflow ratio through the disc (λ_c + λ_0), V_T = √(μ² + λ²), and tan(χ/2) = (1 − cos χ)/sin χ
+    = μ/(V_T + λ):
+
+    - ``drees`` (Drees 1949; Leishman 2006, sec. 3.5 table of linear inflow models):
+      k_x = (4/3)(1 − cos χ − 1.8 μ²)/sin χ = (4/3)(tan(χ/2) − 1.8 μ V_T), k_y = −2μ;
+    - ``coleman`` (Coleman, Feingold & Stempin 1945): k_x = tan(χ/2), k_y = 0;
+    - ``pitt_peters_static``: k_x = (15π/32) tan(χ/2), k_y = 0, the steady λ_1c/λ_0 of the 3-state
+      model above under thrust alone (2κ X; Leishman's table prints 15π/23);
+    - ``uniform``: 0, 0.
+
+    With the 1/(V_T + λ) written this way, k_x/μ stays finite at μ = 0 (k_x → 0 in hover);
+    V_T + λ is floored so that tan(χ/2) ≤ 1.4 (χ ≈ 109°, descent through the wake, where none
+    of these models is valid), as in the Pitt-Peters gains."""
+    if distribution == "uniform":
+        return 0.0, 0.0
+    v_t = ca.sqrt(mu**2 + lam**2 + 1e-24)
+    half = 1 / ca.fmax(v_t + lam, ca.fmax(mu / _X_MAX, 1e-12))        # tan(χ/2)/μ
+    if distribution == "drees":
+        return (4 / 3) * (half - 1.8 * v_t), -2.0
+    if distribution == "coleman":
+        return half, 0.0
+    if distribution == "pitt_peters_static":
+        return 2 * SKEW_COEFFICIENT * half, 0.0
+    raise ValueError(f"inflow_distribution must be one of {LINEAR_INFLOW_DISTRIBUTIONS}, got {distribution!r}")
+
+
+def linear_inflow_harmonics(distribution: str, mu_x, mu_y, lam):
+    r"""Shaft-axis harmonics (g_1c, g_1s) of the static linear inflow,
+    λ_i(r, ψ) = λ_0 (1 + g_1c r cos ψ + g_1s r sin ψ), ψ the rotor's shaft azimuth (from −x_S in the
+    rotation sense). The wind-axis form of :func:`linear_inflow_slopes` is turned to the downstream
+    azimuth ψ_d of the in-plane relative wind (cos ψ_d = μ_x/μ, sin ψ_d = μ_y/μ; μ_x = v_x,S/ΩR,
+    μ_y = s v_y,S/ΩR, v_S the hub velocity relative to the air), ψ_w = ψ − ψ_d:
+
+        g_1c = (k_x/μ) μ_x − (k_y/μ) μ_y,    g_1s = (k_x/μ) μ_y + (k_y/μ) μ_x
+
+    (exactly 0 when μ_x = μ_y = 0)."""
+    mu = ca.sqrt(mu_x**2 + mu_y**2 + 1e-24)
+    kx, ky = linear_inflow_slopes(distribution, mu, lam)
+    return kx * mu_x - ky * mu_y, kx * mu_y + ky * mu_x

@@ -29,6 +29,13 @@ thrust and first-moment harmonics C_T, C_1s = s M_x,S/(ρA(ΩR)²R), C_1c = −M
 same quadrature. With ``ground_effect`` the Cheeseman-Bennett factor scales the induced velocity
 seen by the blades (the states keep the out-of-ground-effect wake, as in the uniform model).
 
+``inflow_distribution`` (with ``inflow: uniform``; ``drees``, ``coleman``, ``pitt_peters_static``)
+distributes the uniform λ_0 as the static first harmonic λ_0 (1 + k_x r cos ψ_w + k_y r sin ψ_w),
+ψ_w = ψ − ψ_d from the downstream azimuth ψ_d of the in-plane relative wind
+(:func:`rotorlab.aero.inflow.linear_inflow_harmonics`; zero in hover). λ_0 is the same momentum
+solution (with ``flapping`` solved with the distributed inflow in the harmonic balance). A
+``rotor_blade`` finds ψ_w from the wind at its root: μ cos ψ_w = −v·x_b/ΩR, μ sin ψ_w = s v·y_b/ΩR.
+
 Flapping (``rotor_disc`` with ``flapping:``)
 --------------------------------------------
 Without ``flapping`` the blades are rigid (hingeless, β ≡ 0). With it, every blade is a rigid line
@@ -149,7 +156,7 @@ from ..spec.joints import rotation_matrix
 from ..spec.rotor import RotorSpec
 from ..spec.rotor_loads import FlappingSpec, RotorBladeLoadSpec, RotorDiscLoadSpec
 from .bemt import annulus_inflow
-from .inflow import pitt_peters_rates
+from .inflow import linear_inflow_harmonics, linear_inflow_slopes, pitt_peters_rates
 
 __all__ = ["section_force", "uniform_inflow", "ground_effect_factor", "disc_quadrature", "FlapProperties",
            "FlappedLoads", "flapped_loads", "FlappedDisc", "flapped_disc", "rotor_disc_load", "rotor_blade_load"]
@@ -441,7 +448,8 @@ def flapped_loads(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, 
 
 
 def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, pitch, *, induced_velocity=None,
-                 uniform=None, radial_points: int = 8, azimuth_points: int = 12) -> FlappedDisc:
+                 uniform=None, radial_points: int = 8, azimuth_points: int = 12,
+                 inflow_gradient=None) -> FlappedDisc:
     r"""Quasi-steady first-harmonic flapping of a disc rotor and its hub loads (module docstring).
 
     Solves the harmonic balance of the flap equation, with uniform inflow jointly with Glauert's
@@ -465,6 +473,9 @@ def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, p
         ``(r, y, cos ψ, sin ψ) -> v_i`` [m/s] down the shaft (Pitt-Peters states or none); not with ``uniform``.
     uniform : (μ, λ_c, k_G, λ_guess), optional
         Solve the uniform inflow λ_i = k_G λ_o with the quadrature thrust; λ_guess starts the iteration.
+    inflow_gradient : callable, optional
+        With ``uniform``: ``λ_i -> (g_1c, g_1s)``, the static linear distribution
+        λ_i (1 + g_1c r cos ψ + g_1s r sin ψ) of the solved mean inflow (``inflow_distribution``).
 
     Returns
     -------
@@ -477,8 +488,14 @@ def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, p
     if uniform is not None:
         mu, lam_c, kg, lam_guess = uniform
 
-        def induced(r, y, c_psi, s_psi):
-            return kg * tip * X[3]
+        if inflow_gradient is None:
+            def induced(r, y, c_psi, s_psi):
+                return kg * tip * X[3]
+        else:
+            g_1c, g_1s = inflow_gradient(kg * X[3])
+
+            def induced(r, y, c_psi, s_psi):
+                return kg * tip * X[3] * (1 + r * (g_1c * c_psi + g_1s * s_psi))
     else:
         induced = induced_velocity
     sums = flapped_loads(rotor, flap, rho, omega, v_S, w_S, pitch, (X[0], X[1], X[2]), induced, radial_points,
@@ -537,6 +554,17 @@ def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrenc
         ge = ge_factor
     else:
         lam_0 = uniform_inflow(rotor, mu, lam_c, th0, ground_factor=ge_factor)
+    gradient = None
+    if spec.inflow_distribution != "uniform":
+        # static linear inflow about the momentum λ_0 (validated: inflow uniform), turned to the
+        # downstream azimuth of the in-plane relative wind; exactly zero in hover
+        mu_x, mu_y = v_S[0] / tip, s * v_S[1] / tip
+
+        def gradient(lam_i):
+            return linear_inflow_harmonics(spec.inflow_distribution, mu_x, mu_y, lam_c + lam_i)
+
+        g_1c, g_1s = gradient(lam_0)
+        lam_1c, lam_1s = lam_0 * g_1c, lam_0 * g_1s
 
     def induced(r, y, c_psi, s_psi):
         if spec.inflow == "bemt":
@@ -552,7 +580,8 @@ def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrenc
         uniform = (mu, lam_c, ge_factor, lam_0 / ge_factor) if spec.inflow == "uniform" else None
         sol = flapped_disc(rotor, flap, rho, omega, v_S, w_S, (th0, th1c, th1s),
                            induced_velocity=None if uniform else induced, uniform=uniform,
-                           radial_points=spec.radial_points, azimuth_points=spec.azimuth_points)
+                           radial_points=spec.radial_points, azimuth_points=spec.azimuth_points,
+                           inflow_gradient=gradient)
         F, M, T, T_1s, T_1c = sol.force, sol.moment, sol.thrust, sol.thrust_1s, sol.thrust_1c
     if states is not None:
         q_ref = rho * math.pi * R**2 * tip**2
@@ -603,7 +632,14 @@ def rotor_blade_load(spec: RotorBladeLoadSpec, ctx: LoadContext) -> list[BodyWre
         v_station = [ge_factor * tip * (annulus_inflow(rotor, float(r), th, lam_c, 25, rotor.tip_loss,
                                                        rotor.root_loss)[0] - lam_c) for r in rs]
     else:
-        v_station = [uniform_inflow(rotor, mu, lam_c, th, ground_factor=ge_factor) * tip] * len(rs)
+        lam_0 = uniform_inflow(rotor, mu, lam_c, th, ground_factor=ge_factor)
+        v_station = [lam_0 * tip] * len(rs)
+        if spec.inflow_distribution != "uniform":
+            # static linear inflow at this blade's azimuth from the downstream direction ψ_w:
+            # r (k_x cos ψ_w + k_y sin ψ_w) with μ cos ψ_w = −v_air·x_b/ΩR, μ sin ψ_w = s v_air·y_b/ΩR
+            k_x, k_y = linear_inflow_slopes(spec.inflow_distribution, mu, lam_c + lam_0)      # k/μ
+            slope = k_x * (-v_air[0] / tip) + k_y * (s * v_air[1] / tip)
+            v_station = [lam_0 * tip * (1 + r * slope) for r in rs]
     wrenches = []
     ex, et, ez = R_Bb[:, 0], s * R_Bb[:, 1], R_Bb[:, 2]        # span, leading edge, down (body axes)
     for r, wgt, v_i in zip(rs, ws, v_station):

@@ -9,6 +9,7 @@ from pydantic import Field, model_validator
 from .joints import AxisAngle
 from .loads import LoadSpecBase, register_load_spec
 from .rotor import RotorSpec
+from .rotor_loads import InflowDistribution
 from .scalars import Scalar, Vec3
 
 __all__ = ["RotorCoaxialLoadSpec"]
@@ -34,6 +35,12 @@ class RotorCoaxialLoadSpec(LoadSpecBase):
                                 "each with its own stream tube and uniform induced velocity) or 'single_stream_tube' "
                                 "(ideal coaxial momentum theory: one stream tube over the whole lower disc that "
                                 "takes in the upper wake, one uniform induced velocity; docs/rotors.md)")
+    inflow_distribution: InflowDistribution = Field(
+        "uniform", description="Static first-harmonic inflow distribution of both rotors, as for rotor_disc: "
+                               "'uniform', 'drees', 'coleman', 'pitt_peters_static'. Upper rotor: its uniform v_u "
+                               "becomes v_u (1 + k_x r cos ψ_w + k_y r sin ψ_w); lower rotor: the linear part is "
+                               "added to its own induced velocity only, with the disc-mean of its own induced "
+                               "velocity as λ_0 (the upper wake's excess w_x stays as it is; docs/rotors.md)")
     rotor_speed: Scalar = Field(description="Upper rotor speed Ω_u [rad/s]")
     lower_rotor_speed: Scalar | None = Field(None, description="Lower rotor speed [rad/s] (default: Ω_u)")
     collective_upper: Scalar = Field(0.0, description="Upper collective θ_0u [rad]")

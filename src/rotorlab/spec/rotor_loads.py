@@ -16,7 +16,10 @@ from .loads import LoadSpecBase, register_load_spec
 from .rotor import RotorSpec
 from .scalars import Scalar, Vec3
 
-__all__ = ["FlappingSpec", "RotorDiscLoadSpec", "RotorBladeLoadSpec"]
+__all__ = ["FlappingSpec", "RotorDiscLoadSpec", "RotorBladeLoadSpec", "InflowDistribution"]
+
+InflowDistribution = Literal["uniform", "drees", "coleman", "pitt_peters_static"]
+"""Static linear inflow models of ``inflow_distribution`` (``rotorlab.aero.inflow.linear_inflow_slopes``)."""
 
 
 class _RotorCommon(LoadSpecBase):
@@ -30,8 +33,23 @@ class _RotorCommon(LoadSpecBase):
         "uniform", description="uniform: momentum theory solved jointly with the BET thrust; bemt: annular "
                                "momentum with Prandtl losses at each radial station (axial flight); pitt_peters: "
                                "3-state dynamic inflow (auxiliary states); none: no induced velocity")
+    inflow_distribution: InflowDistribution = Field(
+        "uniform", description="Static first-harmonic distribution of the uniform inflow (inflow: uniform only): "
+                               "λ_i = λ_0 (1 + k_x r cos ψ_w + k_y r sin ψ_w), ψ_w from the downstream direction of "
+                               "the in-plane relative wind; 'uniform' (k = 0), 'drees' (k_x = 4/3 (1 − cos χ − "
+                               "1.8 μ²)/sin χ, k_y = −2μ), 'coleman' (k_x = tan(χ/2)), 'pitt_peters_static' "
+                               "(k_x = 15π/32 tan(χ/2)); χ = atan(μ/λ) the wake skew; λ_0 from the same momentum "
+                               "balance (docs/rotors.md)")
     ground_effect: bool = Field(False, description="Cheeseman-Bennett ground effect (ground at world z = 0)")
     radial_points: int = Field(8, ge=2, le=40, description="Gauss-Legendre points along the span")
+
+    @model_validator(mode="after")
+    def _distribution_needs_uniform_inflow(self):
+        if self.inflow_distribution != "uniform" and self.inflow != "uniform":
+            raise ValueError(f"inflow_distribution '{self.inflow_distribution}' needs inflow: uniform, got inflow: "
+                             f"{self.inflow} (pitt_peters carries its own first-harmonic inflow states; bemt and "
+                             f"none have no momentum-balance λ_0 to distribute)")
+        return self
 
 
 def _non_negative(value, name: str) -> None:

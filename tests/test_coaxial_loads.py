@@ -11,7 +11,7 @@ import pytest
 from scipy.optimize import brentq
 
 import rotorlab
-from rotorlab.aero.coaxial import coaxial_function
+from rotorlab.aero.coaxial import actuator_disc_contraction, coaxial_function, wake_contraction_at
 from rotorlab.aero.coaxial_loads import single_stream_tube_inflow, single_stream_tube_thrust, wake_overlap_fraction
 from rotorlab.aero.rotor_loads import _gauss, disc_quadrature, uniform_inflow
 from rotorlab.errors import SpecError
@@ -24,12 +24,14 @@ ROT = {"blades": 2, "radius": 3.81, "root_cutout": 0.2, "chord": 0.4548, "twist"
 LOWER = {**ROT, "rotation": -1}
 
 
-def coax_rig(kind="coaxial", lower_inflow="two_zone"):
-    """Upper/lower collectives and forward speed as inputs; 'coaxial' or two isolated rotor_disc."""
+def coax_rig(kind="coaxial", lower_inflow="two_zone", **coaxial):
+    """Upper/lower collectives and forward speed as inputs; 'coaxial' or two isolated rotor_disc;
+    ``coaxial`` overrides fields of the rotor_coaxial load (spacing, wake_contraction)."""
     common = {"rotor_speed": OMEGA, "radial_points": 10, "azimuth_points": 16}
     if kind == "coaxial":
         loads = [{"type": "rotor_coaxial", "body": "c", "upper": ROT, "lower": LOWER, "spacing": 0.61,
-                  "collective_upper": "tu", "collective_lower": "tl", "lower_inflow": lower_inflow, **common}]
+                  "collective_upper": "tu", "collective_lower": "tl", "lower_inflow": lower_inflow, **common,
+                  **coaxial}]
     elif kind == "upper":
         loads = [{"type": "rotor_disc", "body": "c", "rotor": ROT, "collective": "tu", **common}]
     else:
@@ -242,3 +244,71 @@ def test_single_stream_tube_load_uses_the_joint_solution():
                           lambda r, y, c, s: (lam_l + eps * inside(r)) * tip, 10, 16)[0]
     assert pair == pytest.approx(-float(F_u[2] + F_l[2]), rel=1e-9)
     assert pair > pair_two_zone
+
+
+# ----------------------------------------------------------- wake contraction: actuator_disc
+def test_actuator_disc_contraction_limits_and_closed_form():
+    """r_w/R = (1 + ζ/√(ζ² + 1))^(−1/2): 1 at the disc, 1/√2 far downstream, monotone between, and
+    continuity with the on-axis velocity w(z) = v_i (1 + z/√(z² + R²)): r_w² w = v_i R²."""
+    assert actuator_disc_contraction(0.0) == 1.0
+    assert actuator_disc_contraction(1e6) == pytest.approx(1 / math.sqrt(2), abs=1e-12)
+    assert actuator_disc_contraction(1.0) == pytest.approx((1 + 1 / math.sqrt(2)) ** -0.5, rel=1e-14)
+    assert actuator_disc_contraction(1.0) == pytest.approx(0.765367, abs=1e-6)
+    zetas = np.linspace(0.0, 10.0, 201)
+    rw = np.array([actuator_disc_contraction(z) for z in zetas])
+    assert np.all(np.diff(rw) < 0) and np.all(rw > 1 / math.sqrt(2))
+    for z in (0.05, 0.16, 0.1 / 0.605, 0.15, 2.0):
+        assert actuator_disc_contraction(z) ** 2 * (1 + z / math.sqrt(z * z + 1)) == pytest.approx(1.0, rel=1e-14)
+    # the presets' spacings: Harrington z/R = 0.16, mars-helicopter 0.1/0.605, coaxial-fixed-pitch 0.3/2
+    assert actuator_disc_contraction(0.16) == pytest.approx(0.92928, abs=1e-5)
+    assert actuator_disc_contraction(0.1 / 0.605) == pytest.approx(0.92725, abs=1e-5)
+    assert actuator_disc_contraction(0.15) == pytest.approx(0.93318, abs=1e-5)
+    assert wake_contraction_at(0.8, 0.16) == 0.8
+    assert wake_contraction_at("actuator_disc", 0.16) == actuator_disc_contraction(0.16)
+    with pytest.raises(ValueError, match=">= 0"):
+        actuator_disc_contraction(-0.1)
+
+
+def test_actuator_disc_wake_contraction_is_used_by_the_load():
+    """The built load uses r_c(ζ = spacing/R_upper): in hover (where the spacing enters only through
+    r_c) it equals the load with that number, and the lower rotor's thrust changes with the spacing
+    (r_c = 0.963, 0.929, 0.765 at ζ = 0.079, 0.16, 1: a wider, slower upper wake at the lower rotor)."""
+    R = ROT["radius"]
+    tu, tl = 0.14, 0.15
+    by_spacing = {}
+    for h in (0.3, 0.61, 3.81):
+        named = loads(coax_rig(spacing=h, wake_contraction="actuator_disc"), tu, tl)
+        number = loads(coax_rig(spacing=h, wake_contraction=actuator_disc_contraction(h / R)), tu, tl)
+        for a, b in zip(named, number):
+            assert np.allclose(np.asarray(a), np.asarray(b), rtol=1e-12, atol=1e-9)
+        by_spacing[h] = named
+    upper = loads(coax_rig("upper"), tu, tl)
+    t_lower = {h: -float(w[0][2]) + float(upper[0][2]) for h, w in by_spacing.items()}
+    assert min(abs(t_lower[a] - t_lower[b]) for a, b in ((0.3, 0.61), (0.61, 3.81), (0.3, 3.81))) > 1e-4 * t_lower[0.61]
+    far = loads(coax_rig(spacing=3.81), tu, tl)                 # default r_c = 1/√2
+    assert abs(t_lower[3.81] - (-float(far[0][2]) + float(upper[0][2]))) > 1e-3 * t_lower[3.81]
+
+
+def test_actuator_disc_wake_contraction_in_the_coaxial_bemt():
+    """The performance BEMT takes the same option: ζ = spacing (already z/R there)."""
+    lower = RotorSpec(**LOWER)
+    named = coaxial_function(RotorSpec(**ROT), CoaxialSpec(lower=lower, spacing=0.16, wake_contraction="actuator_disc"), 20)
+    number = coaxial_function(RotorSpec(**ROT), CoaxialSpec(lower=lower, spacing=0.16,
+                                                            wake_contraction=actuator_disc_contraction(0.16)), 20)
+    ideal = coaxial_function(RotorSpec(**ROT), CoaxialSpec(lower=lower, spacing=0.16), 20)
+    a, b, c = (np.array([float(v) for v in f(0.14, 0.15, 0.0)]) for f in (named, number, ideal))
+    assert np.allclose(a, b, rtol=1e-12)
+    assert abs(a[2] - c[2]) > 1e-3 * abs(c[2])                  # lower-rotor thrust differs from r_c = 1/√2
+
+
+@pytest.mark.parametrize("value, message", [("vortex_ring", "'vortex_ring' is not a wake contraction"),
+                                            (1.2, r"must lie in \(0, 1\]"), (0.0, r"must lie in \(0, 1\]")])
+def test_bad_wake_contraction_is_a_clear_error(value, message):
+    with pytest.raises(SpecError, match="wake_contraction") as err:
+        spec_from_dict({"name": "bad", "bodies": [{"name": "c", "mass": 1, "inertia": [1, 1, 1]}],
+                        "joints": [{"name": "f", "type": "fixed", "parent": "world", "child": "c"}],
+                        "loads": [{"type": "rotor_coaxial", "body": "c", "upper": ROT, "lower": LOWER, "spacing": 0.5,
+                                   "rotor_speed": 10.0, "wake_contraction": value}]})
+    assert err.match(message) and "actuator_disc" in str(err.value)
+    with pytest.raises(ValueError, match=message):
+        CoaxialSpec(lower=RotorSpec(**LOWER), spacing=0.16, wake_contraction=value)

@@ -4,7 +4,9 @@ Both rotors use the blade-element quadrature of :func:`rotorlab.aero.rotor_loads
 in the common shaft frame S (upper hub at ``hub_point``, lower hub a distance h below along +z_S).
 
 * Upper rotor: isolated, uniform inflow v_u from momentum theory solved jointly with BET.
-* Upper wake at the lower rotor: contracted to the radius r_c R; its axial velocity follows from
+* Upper wake at the lower rotor: contracted to the radius r_c R (``wake_contraction``: a number, or
+  ``actuator_disc``: the actuator-disc slipstream's radius at ζ = h/R, (1 + ζ/√(ζ² + 1))^(−1/2),
+  :func:`rotorlab.aero.coaxial.actuator_disc_contraction`); its axial velocity follows from
   continuity of the upper stream tube, w = (V_c + v_u)/r_c², i.e. an extra w_x = w − V_c over the
   free stream (hover, r_c² = ½: 2 v_u). In edgewise flight the wake is convected by the relative
   wind: its centre at the lower plane is displaced by d = −v_∥ h / w (v_∥ the in-plane hub velocity
@@ -58,6 +60,7 @@ import casadi as ca
 from ..mbd.loads import BodyWrench, LoadContext, force_at_point, register_load_model, torque_on_body
 from ..spec.coaxial_loads import RotorCoaxialLoadSpec
 from ..spec.joints import rotation_matrix
+from .coaxial import wake_contraction_at
 from .inflow import linear_inflow_harmonics
 from .rotor_loads import _gauss, disc_quadrature, ground_effect_factor, uniform_inflow
 
@@ -218,8 +221,9 @@ def rotor_coaxial_load(spec: RotorCoaxialLoadSpec, ctx: LoadContext) -> list[Bod
 
     # the contracted upper wake at the lower plane
     V_c = -v_u_S[2]
-    rc = spec.wake_contraction * up.radius
-    w_wake = (V_c + v_u) / spec.wake_contraction**2
+    r_c = wake_contraction_at(spec.wake_contraction, spec.spacing / up.radius)
+    rc = r_c * up.radius
+    w_wake = (V_c + v_u) / r_c**2
     w_extra = w_wake - V_c
     d = -ca.vertcat(v_u_S[0], v_u_S[1]) * spec.spacing / ca.fmax(w_wake, 1e-3)   # wake centre at the lower plane
     width = spec.wake_edge_width * up.radius

@@ -8,7 +8,7 @@ from pydantic import Field, model_validator
 
 from .joints import AxisAngle
 from .loads import LoadSpecBase, register_load_spec
-from .rotor import RotorSpec
+from .rotor import RotorSpec, WakeContraction
 from .rotor_loads import InflowDistribution
 from .scalars import Scalar, Vec3
 
@@ -28,8 +28,11 @@ class RotorCoaxialLoadSpec(LoadSpecBase):
     upper: RotorSpec
     lower: RotorSpec
     spacing: float = Field(gt=0, description="Distance from the upper to the lower hub along +z_S [m]")
-    wake_contraction: float = Field(0.7071067811865476, gt=0, le=1,
-                                    description="Radius of the upper wake at the lower rotor, r_c = R_c/R_upper [-]")
+    wake_contraction: WakeContraction = Field(
+        0.7071067811865476,
+        description="Radius of the upper wake at the lower rotor, r_c = R_c/R_upper [-] (ideal far wake 1/√2), or "
+                    "'actuator_disc': the actuator-disc slipstream's radius at ζ = spacing/R_upper, "
+                    "r_c = (1 + ζ/√(ζ² + 1))^(−1/2) (docs/rotors.md)")
     lower_inflow: Literal["two_zone", "single_stream_tube"] = Field(
         "two_zone", description="Lower-rotor momentum model: 'two_zone' (inner part in the upper wake and outer part "
                                 "each with its own stream tube and uniform induced velocity) or 'single_stream_tube' "

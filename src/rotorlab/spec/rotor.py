@@ -8,15 +8,36 @@ collective is the pitch at 3/4 radius) or as a table. Angles in rad, lengths in 
 from __future__ import annotations
 
 import math
-from typing import Literal, Union
+from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from .scalars import NAME_PATTERN
 
-__all__ = ["AirfoilSpec", "SpanStation", "RotorSpec", "CoaxialSpec", "RotorPerformanceSpec"]
+__all__ = ["AirfoilSpec", "SpanStation", "RotorSpec", "CoaxialSpec", "RotorPerformanceSpec", "WakeContraction",
+           "WAKE_CONTRACTION_OPTIONS"]
 
 _STRICT = ConfigDict(extra="forbid", frozen=True)
+
+#: the named wake contractions accepted besides a number (rotorlab.aero.coaxial.wake_contraction_at)
+WAKE_CONTRACTION_OPTIONS = ("actuator_disc",)
+
+
+def _check_wake_contraction(value):
+    if isinstance(value, str) and value not in WAKE_CONTRACTION_OPTIONS:
+        raise ValueError(f"wake_contraction: {value!r} is not a wake contraction; give a number r_c in (0, 1] "
+                         f"or one of {', '.join(repr(o) for o in WAKE_CONTRACTION_OPTIONS)}")
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and not 0 < value <= 1:
+        raise ValueError(f"wake_contraction: r_c = {value} must lie in (0, 1] (or be "
+                         f"{', '.join(repr(o) for o in WAKE_CONTRACTION_OPTIONS)})")
+    return value
+
+
+#: radius of the upper wake at the lower rotor: a number r_c = R_c/R, or ``actuator_disc`` for the
+#: contraction of a uniformly loaded actuator disc's slipstream at the rotor spacing
+#: (r_c = (1 + ζ/√(ζ² + 1))^(−1/2), ζ = z/R; docs/rotors.md)
+WakeContraction = Annotated[Union[Annotated[float, Field(gt=0, le=1)], Literal["actuator_disc"]],
+                            BeforeValidator(_check_wake_contraction)]
 
 
 class AirfoilSpec(BaseModel):
@@ -145,8 +166,11 @@ class CoaxialSpec(BaseModel):
     model_config = _STRICT
     lower: RotorSpec = Field(description="The lower rotor (turning opposite to the upper)")
     spacing: float = Field(gt=0, description="Vertical rotor spacing z/R [-]")
-    wake_contraction: float = Field(0.7071067811865476, gt=0, le=1,
-                                    description="Radius of the upper wake at the lower rotor, r_c = R_c/R [-] (ideal 1/√2)")
+    wake_contraction: WakeContraction = Field(
+        0.7071067811865476,
+        description="Radius of the upper wake at the lower rotor, r_c = R_c/R [-] (ideal far wake 1/√2), or "
+                    "'actuator_disc': the actuator-disc slipstream's radius at the spacing, "
+                    "r_c = (1 + ζ/√(ζ² + 1))^(−1/2), ζ = z/R (docs/rotors.md)")
 
 
 class RotorPerformanceSpec(BaseModel):

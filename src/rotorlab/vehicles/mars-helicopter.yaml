@@ -16,8 +16,8 @@ parameters:
   - {name: rotor_speed, value: 265.7, unit: rad/s,
      description: "Speed of both rotors Omega (2537 rpm; tip speed 160.7 m/s)"}
 inputs:
-  - {name: theta_upper, default: 0.17206, unit: rad, description: Upper rotor collective at 3/4 radius}
-  - {name: theta_lower, default: 0.21097, unit: rad, description: Lower rotor collective at 3/4 radius}
+  - {name: theta_upper, default: 0.17401, unit: rad, description: Upper rotor collective at 3/4 radius}
+  - {name: theta_lower, default: 0.20176, unit: rad, description: Lower rotor collective at 3/4 radius}
   - {name: theta_1c, default: 0.0, unit: rad,
      description: "Cyclic theta_1c (cos psi) of both rotors, each in its own azimuth"}
   - {name: theta_1s, default: 0.0, unit: rad,
@@ -38,7 +38,9 @@ loads:
     body: fuselage
     hub_point: upper_hub
     spacing: 0.10
-    wake_contraction: 0.7071067811865476
+    # the upper wake at the lower rotor: an actuator-disc slipstream 0.10 m (ζ = 0.165) below the upper
+    # rotor, r_c = (1 + ζ/√(ζ² + 1))^(−1/2) = 0.9272 (docs/rotors.md)
+    wake_contraction: actuator_disc
     # each wake zone of the lower rotor with its own momentum balance (docs/mars-helicopter.md:
     # ideal single-stream-tube theory assumes uniform disc loading, which these blades do not have)
     lower_inflow: two_zone

@@ -15,7 +15,7 @@ rotor:
   airfoil: {lift_slope: 5.73, cd0: 0.011, cd1: 0.0, cd2: 1.0}
 coaxial:
   spacing: 0.16
-  wake_contraction: 0.7071067811865476
+  wake_contraction: actuator_disc   # r_c = (1 + ζ/√(ζ² + 1))^(−1/2) = 0.9293 at ζ = 0.16 (docs/rotors.md)
   lower:
     name: lower
     blades: 2

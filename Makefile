@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 PRESET ?= flapping-rotor-demo
 OUT    ?= out
 
-.PHONY: run test lint bench clean
+.PHONY: run test lint bench bench-intermeshing intermeshing clean
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "rotorlab needs Python >= 3.11, found " + sys.version.split()[0])'
@@ -35,6 +35,12 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m pip install --quiet -e ".[bench]"
 	$(PY) benchmarks/engine.py
+
+intermeshing: $(STAMP)
+	$(PY) examples/intermeshing_quadrotor.py --out $(OUT)
+
+bench-intermeshing: $(STAMP)
+	$(PY) benchmarks/intermeshing.py
 
 clean:
 	rm -rf $(OUT) .pytest_cache .ruff_cache .rotorlab_cache

@@ -95,6 +95,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import pydy_flapping_rotor as pf  # noqa: E402
 import rotorlab  # noqa: E402
+from bench_report import Table  # noqa: E402
 from rotorlab.model import Model  # noqa: E402
 from rotorlab.sim.compiled import compile_function, compiler_available  # noqa: E402
 from rotorlab.vehicles import load_preset  # noqa: E402
@@ -109,33 +110,6 @@ OUT_DT = 1e-3                   # common output grid of every run
 
 
 # --------------------------------------------------------------------------- helpers
-class Table:
-    def __init__(self):
-        self.rows: list[tuple[str, str, str, str]] = []
-
-    def add(self, quantity, measured, target="", ok=None):
-        verdict = "info" if ok is None else ("PASS" if ok else "FAIL")
-        self.rows.append((quantity, measured, target or "-", verdict))
-
-    def section(self, title):
-        self.rows.append((title, None, None, None))
-
-    def print(self):
-        head = ("quantity", "measured", "target", "result")
-        data = [r for r in self.rows if r[1] is not None]
-        w = [max(len(head[i]), *(len(r[i]) for r in data)) for i in range(4)]
-        line = "+-" + "-+-".join("-" * x for x in w) + "-+"
-        print(line)
-        print("| " + " | ".join(h.ljust(x) for h, x in zip(head, w, strict=True)) + " |")
-        print(line.replace("-", "="))
-        for r in self.rows:
-            if r[1] is None:
-                print("| " + f"[{r[0]}]".ljust(sum(w) + 3 * 3) + " |")
-            else:
-                print("| " + " | ".join(c.ljust(x) for c, x in zip(r, w, strict=True)) + " |")
-        print(line)
-
-
 def _version(dist):
     from importlib.metadata import PackageNotFoundError, version
     try:

@@ -22,17 +22,11 @@ import time
 
 import numpy as np
 
+from bench_report import timed
+
 TARGET_S = 30.0
 PAPER = "resonance 0.1-0.2 Hz, smallest peak at d = 0.2 m"
 
-
-def _timed(fn, repeat: int = 1):
-    best, out = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return out, best
 
 
 def main() -> None:
@@ -73,15 +67,15 @@ def main() -> None:
           + ", ".join(f"{e:+.1e} at {f:g} Hz" for e, f in zip(errors, check_f)))
 
     runs, wall = {}, {}
-    runs["serial"], wall["serial"] = _timed(lambda: joint_position_study(model, positions, freqs, "serial"),
+    runs["serial"], wall["serial"] = timed(lambda: joint_position_study(model, positions, freqs, "serial"),
                                             args.repeat)
-    runs["pool"], wall["pool"] = _timed(lambda: joint_position_study(model, positions, freqs, workers=workers),
+    runs["pool"], wall["pool"] = timed(lambda: joint_position_study(model, positions, freqs, workers=workers),
                                         args.repeat)
     t0 = time.perf_counter()
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         start_up = time.perf_counter() - t0
-        runs["dask"], wall["dask"] = _timed(lambda: joint_position_study(model, positions, freqs, client),
+        runs["dask"], wall["dask"] = timed(lambda: joint_position_study(model, positions, freqs, client),
                                             args.repeat)
     ref = runs["serial"]
     identical = {k: bool(all(np.array_equal(ds[v].values, ref[v].values, equal_nan=True)

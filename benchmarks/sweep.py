@@ -28,6 +28,8 @@ import time
 
 import numpy as np
 
+from bench_report import timed
+
 TARGET_S = 30.0
 I_CM = 1.0 / 12.0
 G = 9.80665
@@ -59,15 +61,6 @@ def _fresh_model():
     return Model(spec_from_dict(SPEC))
 
 
-def _timed(fn, repeat: int = 1):
-    """(result, best wall time [s] of ``repeat`` calls): the machine is shared, the best is the cost."""
-    best, out = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return out, best
-
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -98,26 +91,26 @@ def main() -> None:
     for warm_up in (True, False):
         os.environ["ROTORLAB_CACHE"] = tempfile.mkdtemp(prefix="rotorlab-bench-cold-")
         model = _fresh_model()
-        _, cold[warm_up] = _timed(lambda m=model, w=warm_up: rotorlab.sweep(
+        _, cold[warm_up] = timed(lambda m=model, w=warm_up: rotorlab.sweep(
             m, grid, scenario, METRIC, workers=workers, warm_up=w, progress=False))
 
     # -- warm: compiled and cached; the three executors
     model = rotorlab.build_model(_fresh_model().spec)
     rotorlab.sweep(model, {"f": [0.5]}, scenario, METRIC, "serial", progress=False)          # compile once
     runs, wall = {}, {}
-    runs["serial"], wall["serial"] = _timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, "serial",
+    runs["serial"], wall["serial"] = timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, "serial",
                                                                    progress=False), rep)
-    runs["pool"], wall["pool"] = _timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, workers=workers,
+    runs["pool"], wall["pool"] = timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, workers=workers,
                                                                progress=False), rep)
     t0 = time.perf_counter()
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         start_up = time.perf_counter() - t0
-        runs["dask-first"], wall["dask-first"] = _timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, client,
+        runs["dask-first"], wall["dask-first"] = timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, client,
                                                                                progress=False))
-        runs["dask"], wall["dask"] = _timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, client,
+        runs["dask"], wall["dask"] = timed(lambda: rotorlab.sweep(model, grid, scenario, METRIC, client,
                                                                    progress=False), rep)
-        runs["dask-chunked"], wall["dask-chunked"] = _timed(lambda: rotorlab.sweep(
+        runs["dask-chunked"], wall["dask-chunked"] = timed(lambda: rotorlab.sweep(
             model, grid, scenario, METRIC, client, chunk_size=max(1, n // (8 * workers)), progress=False), rep)
     # the first Dask sweep includes the workers' imports of rotorlab and their model builds
     ref = runs["serial"][METRIC].values
@@ -127,8 +120,8 @@ def main() -> None:
     # -- native code vs the CasADi VM, per point (a subset of the grid)
     sub = {"f": grid["f"][: min(n_f, 10)], "joint_z": grid["joint_z"][:1]}
     vm = Simulate(duration=duration, dt=1e-3, compiled=False)
-    ds_vm, t_vm = _timed(lambda: rotorlab.sweep(model, sub, vm, METRIC, "serial", progress=False))
-    ds_nat, t_nat = _timed(lambda: rotorlab.sweep(model, sub, scenario, METRIC, "serial", progress=False))
+    ds_vm, t_vm = timed(lambda: rotorlab.sweep(model, sub, vm, METRIC, "serial", progress=False))
+    ds_nat, t_nat = timed(lambda: rotorlab.sweep(model, sub, scenario, METRIC, "serial", progress=False))
     n_sub = ds_vm[METRIC].size
     vm_diff = float(np.max(np.abs(ds_vm[METRIC].values - ds_nat[METRIC].values)))
 

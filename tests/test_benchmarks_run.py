@@ -27,3 +27,8 @@ def test_engine_benchmark_quick_run_prints_its_table():
 def test_aero_benchmark_quick_run_prints_its_table():
     out = run_quick("aero.py")
     assert "rotor_disc, inflow uniform" in out and "BEMT hover" in out
+
+
+def test_intermeshing_benchmark_quick_run_prints_its_table():
+    out = run_quick("intermeshing.py")
+    assert "REAL-TIME FACTOR blade" in out and "REAL-TIME FACTOR disc" in out

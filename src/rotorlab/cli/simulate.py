@@ -50,6 +50,10 @@ def simulate(
     inputs_csv: Path | None = typer.Option(None, "--inputs", help="CSV of inputs: a time column [s] and one column "
                                            "per input (e.g. a stick record); --input overrides a column"),
     interpolation: str = typer.Option("linear", "--interpolation", help="Between --inputs samples: linear or zoh"),
+    wind: Path | None = typer.Option(None, "--wind", help="Wind description (YAML/JSON, e.g. {type: steps, ...}) "
+                                     "replacing the vehicle's environment.wind"),
+    no_compile: bool = typer.Option(False, "--no-compile", help="Evaluate with the CasADi VM instead of gcc-compiled "
+                                    "code (no compile wait; about as fast for very large graphs)"),
     initial: list[str] = typer.Option([], "--initial", help="Initial state STATE=VALUE [SI] (repeatable)"),
     output_dt: float | None = typer.Option(None, "--output-dt", min=0.0, help="Sampling interval of the saved result [s]"),
     out: Path | None = typer.Option(None, "--out", help="Result file: .nc (NetCDF) or .csv"),
@@ -62,6 +66,9 @@ def simulate(
     if out is not None and out.suffix.lower() not in (".nc", ".csv"):
         raise ValueError(f"--out {out}: use a .nc or .csv file")
     model = load_model(vehicle)
+    if wind is not None:
+        from ..sim.scenarios import with_wind
+        model = with_wind(model, wind)
     params = {k: parse_float(v, f"--set {k}") for k, v in parse_assignments(set_, "--set").items()}
     for k in params:
         if k not in model.parameter_names:
@@ -77,7 +84,8 @@ def simulate(
     with warnings.catch_warnings():   # a divergence is reported below, once, as an error line
         warnings.simplefilter("ignore", RotorlabWarning)
         result = model.simulate(duration, dt=dt, x0=x0, inputs=inputs or None, p=params or None, method=method,
-                                rtol=rtol, atol=atol, output_dt=output_dt, progress=long_run and not no_progress)
+                                rtol=rtol, atol=atol, output_dt=output_dt, progress=long_run and not no_progress,
+                                compiled=False if no_compile else None)
     if out is not None:
         result.save(out)
         console.print(f"saved {out}")

@@ -1,0 +1,250 @@
+#!/usr/bin/env python
+"""Benchmark: 10 s of manual flight of seed 000's intermeshing quadrotor, blade-resolved and disc modes.
+
+Run by hand from the repository root::
+
+    .venv/bin/python benchmarks/intermeshing.py            # full run (~6 min; ~3 min more with a cold gcc cache)
+    .venv/bin/python benchmarks/intermeshing.py --quick    # smoke run (~40 s): 2 s, fewer steps, all on the VM
+
+It prints one table, ``quantity | measured | target | result``, with the issue's targets checked in
+the same run (real-time factor >= 100x blade-resolved, >= 1000x disc), and exits 0 whatever the
+verdicts (a measurement, not a test); only a crash exits non-zero. ``--quick`` figures are 2 s runs
+on the CasADi VM and their PASS/FAIL is indicative only. The target row is the fastest run of the
+ladder whose error meets ACCURACY.
+
+Run conditions: the stick record ``examples/data/intermeshing-sticks.csv`` (a doublet on each pilot
+channel, linear interpolation) from ``model.default_state()`` (hover at 10 m, the presets' servo
+offset being the hover collective), rate feedback on with the gains designed as in
+``docs/intermeshing-flight.md``: computed here by ``rotorlab.sim.scenarios.rate_feedback_gains`` on the
+disc preset's hover trim (rate-mode poles at POLE), duration 10 s (2 s with ``--quick``: the aileron
+doublet).
+
+What each figure means
+----------------------
+real-time factor
+    simulated time / wall time of the whole warm ``model.simulate()`` call (best of a few repeats;
+    compiled RK4/RK8 loop, output every 10 ms, plus the Result). "first call" includes code
+    generation and gcc unless the library is already in the disk cache (``$ROTORLAB_CACHE`` or
+    ~/.cache/rotorlab; this benchmark uses that cache, as a user would).
+step error
+    max over the output times shared with the reference (every 10 ms, or every 50 ms for a
+    12.5 ms step) of |ω − ω_ref| (body rates p, q, r [rad/s]) and of the rotation
+    angle between the attitude and the reference attitude [rad] (no Euler-angle wrap issues), where
+    the reference is the same model at a much smaller step: blade-resolved RK8 at 0.25 ms, disc RK4
+    at 1.25 ms. The reference's own error is estimated Richardson-style from the run at twice its
+    step: |x_h − x_2h| / (2^p − 1), p the order.
+cost
+    ``Function.n_instructions()`` of the ẋ graph and the µs per ẋ evaluation inside the RK loop
+    (integration wall / (stages × steps)).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+import traceback
+import warnings
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+import rotorlab
+from bench_report import Table
+from rotorlab.analysis import TrimTarget, trim
+from rotorlab.model import Model
+from rotorlab.sim.compiled import compiler_available
+from rotorlab.sim.inputs import inputs_from_csv
+from rotorlab.sim.scenarios import rate_feedback_gains
+
+ROOT = Path(__file__).resolve().parents[1]
+STICKS = ROOT / "examples" / "data" / "intermeshing-sticks.csv"
+POLE = -20.0            # designed rate-mode pole [1/s] (docs/intermeshing-flight.md)
+TARGET_RTF = {"blade": 100.0, "disc": 1000.0}
+PRESETS = {"blade": "intermeshing-quadrotor", "disc": "intermeshing-quadrotor-disc"}
+ACCURACY = {"rate": 1e-3, "angle": 1e-3}      # rad/s, rad: the step chosen for the target row must meet both
+OUT_DT = 0.01
+STAGES = {"rk4": 4, "rk8": 12}
+ORDER = {"rk4": 4, "rk8": 8}
+
+
+def fmt_s(s):
+    return f"{s * 1e3:.1f} ms" if s < 1 else f"{s:.2f} s"
+
+
+def body_rates_and_quaternions(result):
+    w = np.column_stack([result[f"base.{c}"] for c in ("wx", "wy", "wz")])
+    q = np.column_stack([result[f"base.{c}"] for c in ("qw", "qx", "qy", "qz")])
+    return w, q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def errors(result, reference):
+    """(max |ω − ω_ref| [rad/s], max attitude error angle [rad]) at the times both results hold."""
+    w, q = body_rates_and_quaternions(result)
+    wr, qr = body_rates_and_quaternions(reference)
+    # both grids are multiples of their steps from t = 0: match the samples at common times
+    ia, ib = common_samples(result.time, reference.time)
+    w, q, wr, qr = w[ia], q[ia], wr[ib], qr[ib]
+    a0, av, b0, bv = qr[:, :1], qr[:, 1:], q[:, :1], q[:, 1:]
+    rel = a0 * bv - b0 * av - np.cross(av, bv)          # vector part of conj(q_ref) * q = sin(angle/2) axis
+    angle = 2 * np.arcsin(np.clip(np.linalg.norm(rel, axis=1), 0.0, 1.0))
+    return float(np.abs(w - wr).max()), float(angle.max())
+
+
+def common_samples(ta, tb, tol=1e-9):
+    """Indices (ia, ib) with ta[ia] == tb[ib] within tol (both sorted)."""
+    ib = np.clip(np.searchsorted(tb, ta), 0, len(tb) - 1)
+    ib_left = np.clip(ib - 1, 0, len(tb) - 1)
+    ib = np.where(np.abs(tb[ib_left] - ta) < np.abs(tb[ib] - ta), ib_left, ib)
+    ok = np.abs(tb[ib] - ta) <= tol
+    if ok.sum() < 2:
+        raise RuntimeError("the result and the reference share fewer than two sample times")
+    return np.flatnonzero(ok), ib[ok]
+
+
+def coarse_disc(model, radial, azimuth, iterations):
+    """The disc preset with another rotor_disc quadrature (same physics otherwise)."""
+    spec = model.spec
+    loads = [ld.model_copy(update={"radial_points": radial, "azimuth_points": azimuth,
+                                   "flapping": ld.flapping.model_copy(update={"iterations": iterations})})
+             for ld in spec.loads]
+    return Model(spec.model_copy(update={"loads": loads}))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="2 s runs, short ladders, VM references (smoke run)")
+    args = ap.parse_args(argv)
+    quick = args.quick
+    warnings.simplefilter("ignore")
+    wall0 = time.perf_counter()
+    T = 2.0 if quick else 10.0
+    # warm repeats (best of): the blade runs are short and the shared machine's load is noisy
+    reps = {"blade": 1, "disc": 1} if quick else {"blade": 7, "disc": 3}
+    print(f"rotorlab intermeshing-quadrotor benchmark -- {T:g} s of the stick record{' (QUICK MODE)' if quick else ''}")
+    print(f"python {platform.python_version()}, rotorlab {rotorlab.__version__}, casadi {ca.__version__}, "
+          f"cores {os.cpu_count()}, C compiler {compiler_available()}, load average {os.getloadavg()[0]:.1f}")
+    if quick:
+        print("QUICK MODE: 2 s instead of 10 s, references on the CasADi VM -- PASS/FAIL indicative only.")
+    table = Table()
+
+    # the rate-feedback gains, designed on the disc preset's hover trim as in the example
+    print("designing the rate loops on the disc hover trim ...", flush=True)
+    t0 = time.perf_counter()
+    disc = rotorlab.load(PRESETS["disc"])
+    hover = trim(disc, TrimTarget(), free_inputs=["aileron", "elevator", "rudder", "pitch"],
+                 x_guess={"base.z": -10.0})
+    gains = rate_feedback_gains(disc, hover.operating_point, POLE).gains
+    design_s = time.perf_counter() - t0
+    table.section(f"rate feedback designed for poles at {POLE:g} 1/s (disc hover trim, {fmt_s(design_s)})")
+    table.add("gains K_pr, K_pp, K_py [rad/(rad/s)]", ", ".join(f"{gains[k]:.6f}" for k in ("K_pr", "K_pp", "K_py")))
+
+    # ladders of (scheme, dt, compiled); the first entry meeting ACCURACY is the target row's step
+    if quick:
+        # no gcc in the smoke run (a cold cache would compile for ~1 min): everything on the CasADi VM
+        ladders = {"blade": [("rk8", 1e-2, False), ("rk4", 1e-3, False)], "disc": [("rk4", 1e-2, False)]}
+        refs = {"blade": (("rk8", 5e-4, False), ("rk8", 1e-3, False)),
+                "disc": (("rk4", 2.5e-3, False), ("rk4", 5e-3, False))}
+    else:
+        ladders = {"blade": [("rk8", 2e-2, None), ("rk8", 1.25e-2, None), ("rk8", 1e-2, None), ("rk8", 5e-3, None),
+                             ("rk4", 5e-3, None), ("rk4", 4e-3, None), ("rk4", 2.5e-3, None), ("rk4", 1e-3, None),
+                             ("rk4", 2e-4, None)],
+                   "disc": [("rk4", 2e-2, False), ("rk4", 1e-2, False), ("rk4", 5e-3, False), ("rk4", 1e-2, None)]}
+        refs = {"blade": (("rk8", 2.5e-4, None), ("rk8", 5e-4, None)),
+                "disc": (("rk4", 1.25e-3, False), ("rk4", 2.5e-3, False))}
+
+    for mode, name in PRESETS.items():
+        print(f"{mode}: building {name} ...", flush=True)
+        t0 = time.perf_counter()
+        model = Model(rotorlab.load_vehicle_spec(name))
+        build_s = time.perf_counter() - t0
+        sticks = inputs_from_csv(STICKS, model.input_names)
+        x0 = model.default_state()
+        n_ops = model.functions["xdot"].n_instructions()
+
+        def run(scheme, dt, compiled, model=model, sticks=sticks, x0=x0, name=name, gains=gains):
+            t0 = time.perf_counter()
+            r = model.simulate(T, dt=dt, method=scheme, x0=x0, inputs=sticks, p=gains, output_dt=OUT_DT,
+                               compiled=compiled)
+            wall = time.perf_counter() - t0
+            if not r.success:
+                raise RuntimeError(f"{name} {scheme} dt={dt} failed: {r.message}")
+            return wall, r
+
+        print(f"{mode}: reference runs ...", flush=True)
+        (s_ref, dt_ref, c_ref), (s_ref2, dt_ref2, c_ref2) = refs[mode]
+        _, ref = run(s_ref, dt_ref, c_ref)
+        _, ref2 = run(s_ref2, dt_ref2, c_ref2)
+        e_ref = [e / (2 ** ORDER[s_ref] - 1) for e in errors(ref2, ref)]
+
+        table.section(f"{name}: {model.nv} DOF, nx = {model.nx}, {T:g} s of the stick record, feedback on")
+        table.add("model build (symbolic graph)", fmt_s(build_s))
+        table.add("xdot graph size, Function.n_instructions()", f"{n_ops:,}")
+        table.add(f"reference: {s_ref.upper()} dt = {dt_ref * 1e3:g} ms, own error (Richardson)",
+                  f"rates {e_ref[0]:.1e} rad/s, attitude {e_ref[1]:.1e} rad")
+        chosen = None
+        for scheme, dt, compiled in ladders[mode]:
+            print(f"{mode}: {scheme} dt = {dt * 1e3:g} ms{' (VM)' if compiled is False else ''} ...", flush=True)
+            first_s, r = run(scheme, dt, compiled)
+            warm = [run(scheme, dt, compiled) for _ in range(reps[mode])]
+            warm_s = min(w for w, _ in warm)
+            integ_s = min(r_.metadata["wall_time_s"] for _, r_ in warm)
+            native = bool(r.metadata["compiled"])
+            e_rate, e_angle = errors(r, ref)
+            ok = e_rate <= ACCURACY["rate"] and e_angle <= ACCURACY["angle"]
+            n_steps = round(T / dt)
+            us = integ_s / (STAGES[scheme] * n_steps) * 1e6
+            label = f"{scheme.upper()} dt = {dt * 1e3:g} ms ({'gcc' if native else 'CasADi VM'})"
+            table.add(f"  {label}: real-time factor",
+                      f"{T / warm_s:.1f}x (warm {fmt_s(warm_s)}, first call {fmt_s(first_s)}; {us:.1f} µs/xdot)")
+            table.add(f"  {label}: error vs reference",
+                      f"rates {e_rate:.1e} rad/s, attitude {e_angle:.1e} rad{'' if ok else ' (above accuracy)'}")
+            if ok and (chosen is None or T / warm_s > chosen[1]):
+                chosen = (label, T / warm_s, e_rate, e_angle)
+        if chosen is None:
+            table.add(f"real-time factor, {mode} (no step met the accuracy)", "n/a",
+                      f">= {TARGET_RTF[mode]:g}x", False)
+        else:
+            label, rtf, e_rate, e_angle = chosen
+            table.add(f"REAL-TIME FACTOR {mode}, fastest run meeting the accuracy: {label}",
+                      f"{rtf:.1f}x (error {e_rate:.0e} rad/s, {e_angle:.0e} rad)",
+                      f">= {TARGET_RTF[mode]:g}x", rtf >= TARGET_RTF[mode])
+            need = T / TARGET_RTF[mode]
+            table.add("  wall time the target allows / measured", f"{fmt_s(need)} / {fmt_s(T / rtf)}")
+
+        if mode == "disc" and not quick:
+            # what dominates: the rotor_disc quadrature (4 rotors x radial x azimuth points x flapping
+            # iterations, unrolled in the graph). Coarser quadratures, same physics otherwise:
+            table.add("  what dominates: rotor_disc quadrature, 4 rotors x 8 radial x 12 azimuth x 4 iterations",
+                      f"{n_ops:,} ops")
+            for (nr, na, it), compiled in (((4, 6, 2), False), ((2, 4, 1), None)):
+                print(f"disc: quadrature {nr} x {na} x {it} ...", flush=True)
+                coarse = coarse_disc(model, nr, na, it)
+                sticks_c, x0_c = inputs_from_csv(STICKS, coarse.input_names), coarse.default_state()
+                first_c, _ = run("rk4", 1e-2, compiled, coarse, sticks_c, x0_c)
+                wall_c, r_c = min((run("rk4", 1e-2, compiled, coarse, sticks_c, x0_c) for _ in range(reps[mode])),
+                                  key=lambda a: a[0])
+                e_rate, e_angle = errors(r_c, ref)
+                where = "gcc" if r_c.metadata["compiled"] else "CasADi VM"
+                table.add(f"  same preset, {nr} radial x {na} azimuth x {it} iterations: RK4 10 ms ({where})",
+                          f"{coarse.functions['xdot'].n_instructions():,} ops, {T / wall_c:.0f}x real time "
+                          f"(first call {fmt_s(first_c)}), differs from the reference by {e_rate:.1e} rad/s, "
+                          f"{e_angle:.1e} rad")
+    print()
+    table.print()
+    print(f"\naccuracy required of the target row's step: body rates <= {ACCURACY['rate']:g} rad/s and attitude "
+          f"<= {ACCURACY['angle']:g} rad over the run")
+    print(f"benchmark wall time: {time.perf_counter() - wall0:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        code = main()
+    except Exception:
+        traceback.print_exc()
+        code = 1
+    sys.exit(code)

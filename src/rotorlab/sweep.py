@@ -766,13 +766,15 @@ class _Runner:
 
     def close(self, cancel: bool) -> None:
         if self.owned_pool:
+            # the worker processes, taken before shutdown(), which forgets them (Python <= 3.13)
+            processes = list((getattr(self.executor, "_processes", None) or {}).values())
+            terminate = getattr(self.executor, "terminate_workers", None)          # Python >= 3.14
+            if cancel and terminate is not None:
+                terminate()
             self.executor.shutdown(wait=not cancel, cancel_futures=cancel)
-            if cancel:       # interrupted: stop the points still running rather than wait for them
-                terminate = getattr(self.executor, "terminate_workers", None)      # Python >= 3.14
-                if terminate is not None:
-                    terminate()
-                else:
-                    for process in list((getattr(self.executor, "_processes", None) or {}).values()):
+            if cancel and terminate is None:   # interrupted: stop the points still running, don't wait
+                for process in processes:
+                    if process.is_alive():
                         process.terminate()
         if self.client is not None:
             self.executor.shutdown(wait=False)

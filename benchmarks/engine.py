@@ -85,9 +85,14 @@ import warnings
 from pathlib import Path
 
 # A fresh disk cache for compiled code, so "first call" measures a real compile. Must be set before
-# rotorlab compiles anything (``rotorlab.sim.compiled.cache_dir`` reads it at every call).
-_CACHE = tempfile.mkdtemp(prefix="rotorlab-bench-cache-")
-os.environ["ROTORLAB_CACHE"] = _CACHE
+# rotorlab compiles anything (``rotorlab.sim.compiled.cache_dir`` reads it at every call). A --quick
+# smoke run keeps a cache the caller set (the test suite's), so its "first call" may be warm.
+_OWN_CACHE = not ("--quick" in sys.argv and os.environ.get("ROTORLAB_CACHE"))
+if _OWN_CACHE:
+    _CACHE = tempfile.mkdtemp(prefix="rotorlab-bench-cache-")
+    os.environ["ROTORLAB_CACHE"] = _CACHE
+else:
+    _CACHE = os.environ["ROTORLAB_CACHE"]
 
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
@@ -179,7 +184,8 @@ def main(argv=None):
           f"cython {_version('cython')}, cores {os.cpu_count()}, C compiler {compiler_available()}")
     if quick:
         print("QUICK MODE: 1 s instead of 10 s and fewer repeats -- PASS/FAIL below is indicative only.")
-    print(f"compiled-code cache for this run: {_CACHE} (fresh, removed at exit)", flush=True)
+    print(f"compiled-code cache for this run: {_CACHE} "
+          f"({'fresh, removed at exit' if _OWN_CACHE else 'the caller’s, kept'})", flush=True)
 
     # ---------------------------------------------------------------- build
     t0 = time.perf_counter()
@@ -504,5 +510,6 @@ if __name__ == "__main__":
         traceback.print_exc()
         code = 1
     finally:
-        shutil.rmtree(_CACHE, ignore_errors=True)
+        if _OWN_CACHE:
+            shutil.rmtree(_CACHE, ignore_errors=True)
     sys.exit(code)

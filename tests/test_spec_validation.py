@@ -60,6 +60,9 @@ def test_base_description_is_valid():
      r"joints\[0\]: a free joint must have parent 'world', got 'a'"),
     (lambda d: d.update(loads=[{"type": "force", "body": "zz", "force": [0, 0, 1]}]), r"loads\[0\]\.body: unknown body 'zz'"),
     (lambda d: d.update(loads=[{"type": "thruster", "body": "a"}]), r"unknown load type 'thruster'"),
+    # a field named like its union's tag (the `steps` list of the `steps` wind) stays in the path
+    (lambda d: d.update(environment={"wind": {"type": "steps", "ramp_time": 1.0}}),
+     r"environment\.wind\.steps: required field is missing"),
 ])
 def test_bad_description_is_rejected_with_field_path(edit, pattern):
     with pytest.raises(SpecError, match=pattern):

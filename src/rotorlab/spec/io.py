@@ -22,14 +22,19 @@ def format_validation_error(err: ValidationError, source: str = "") -> str:
     lines = []
     for e in err.errors():
         path = ""
+        after_tag = False
         for part in e["loc"]:
             if isinstance(part, int):
                 path += f"[{part}]"
+                after_tag = False
             else:
-                # pydantic puts the tag of a tagged union in the path: drop it
-                if part in _UNION_TAGS:
+                # pydantic puts the tag of a tagged union in the path: drop it, but never the field
+                # right after a tag (the ``steps`` field of the ``steps`` wind is a field)
+                if part in _UNION_TAGS and not after_tag:
+                    after_tag = True
                     continue
                 path += f".{part}" if path else str(part)
+                after_tag = False
         msg = e["msg"]
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]

@@ -131,15 +131,18 @@ def main(argv=None):
         print("QUICK MODE: 2 s instead of 10 s, references on the CasADi VM -- PASS/FAIL indicative only.")
     table = Table()
 
-    # the rate-feedback gains, designed on the disc preset's hover trim as in the example
-    print("designing the rate loops on the disc hover trim ...", flush=True)
+    # the rate-feedback gains, designed on the disc preset's hover trim as in the example. --quick: on
+    # the blade-resolved preset at azimuth 0, whose Jacobians are far cheaper; only a smoke run, since
+    # one azimuth is not the rotor average (K_pr 0.040 there vs 0.0056 on the disc; K_pp, K_py within 17 %)
+    design_mode = "blade" if quick else "disc"
+    print(f"designing the rate loops on the {design_mode} hover trim ...", flush=True)
     t0 = time.perf_counter()
-    disc = rotorlab.load(PRESETS["disc"])
-    hover = trim(disc, TrimTarget(), free_inputs=["aileron", "elevator", "rudder", "pitch"],
+    design_model = rotorlab.load(PRESETS[design_mode])
+    hover = trim(design_model, TrimTarget(), free_inputs=["aileron", "elevator", "rudder", "pitch"],
                  x_guess={"base.z": -10.0})
-    gains = rate_feedback_gains(disc, hover.operating_point, POLE).gains
+    gains = rate_feedback_gains(design_model, hover.operating_point, POLE).gains
     design_s = time.perf_counter() - t0
-    table.section(f"rate feedback designed for poles at {POLE:g} 1/s (disc hover trim, {fmt_s(design_s)})")
+    table.section(f"rate feedback designed for poles at {POLE:g} 1/s ({design_mode} hover trim, {fmt_s(design_s)})")
     table.add("gains K_pr, K_pp, K_py [rad/(rad/s)]", ", ".join(f"{gains[k]:.6f}" for k in ("K_pr", "K_pp", "K_py")))
 
     # ladders of (scheme, dt, compiled); the first entry meeting ACCURACY is the target row's step

@@ -34,6 +34,7 @@ def test_python_examples_run(code, tmp_path, monkeypatch):
 @pytest.mark.parametrize("script", list(blocks("sh")))
 def test_shell_examples_run(script, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    (tmp_path / "examples").symlink_to(ROOT / "examples")      # commands may name examples/data/... files
     runner = CliRunner()
     for line in script.splitlines():
         line = line.split("#")[0].strip()

@@ -206,29 +206,9 @@ def test_flapping_disc_with_drees_is_hover_identical_and_changes_forward_flight(
 
 def blade_resolved_rig(speed, distribution):
     """The rotor as three blade bodies fixed to a hub spinning at OMEGA about body z (prescribed)."""
-    blades, joints, loads = [], [], []
-    R = ROTOR["radius"]
-    for k in range(3):
-        blades.append({"name": f"b{k}", "mass": 0.1, "inertia": [1e-4, 1e-3, 1e-3]})
-        joints.append({"name": f"root{k}", "type": "fixed", "parent": "hub", "child": f"b{k}",
-                       "parent_rotation": [{"axis": "z", "angle_deg": 120 * k}], "child_point": [-R / 2, 0, 0]})
-        loads.append({"type": "rotor_blade", "body": f"b{k}", "rotor": ROTOR, "rotor_speed": OMEGA,
-                      "collective": THETA, "density": RHO, "inflow": "uniform", "inflow_distribution": distribution,
-                      "root_point": [-R / 2, 0, 0], "radial_points": N_R})
-    return rotorlab.build_model(spec_from_dict({
-        "name": "blade-rig", "gravity": 0.0,
-        "bodies": [{"name": "carrier", "mass": 10.0, "inertia": [1, 1, 1]},
-                   {"name": "hub", "mass": 1.0, "inertia": [0.01, 0.01, 0.02]}, *blades],
-        "joints": [{"name": "track", "type": "prescribed", "parent": "world", "child": "carrier",
-                    "parent_point": [0, 0, -50.0],
-                    "motions": [{"kind": "translation", "axis": "x", "coordinate": "s",
-                                 "signal": {"type": "ramp", "rate": speed}}]},
-                   {"name": "shaft", "type": "prescribed", "parent": "carrier", "child": "hub",
-                    "motions": [{"kind": "rotation", "axis": "z", "coordinate": "psi",
-                                 "signal": {"type": "ramp", "rate": OMEGA}}]},
-                   *joints],
-        "loads": loads,
-    }))
+    from test_rotor_loads import blade_resolved_rig as rig_of_blades
+    return rig_of_blades(speed, "uniform", rotor=ROTOR, collective=THETA, radial_points=N_R,
+                         inflow_distribution=distribution)
 
 
 def test_blade_resolved_drees_loads_average_to_the_disc_loads():

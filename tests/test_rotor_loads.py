@@ -94,18 +94,19 @@ def test_ground_effect_increases_thrust_at_constant_pitch():
     assert far == pytest.approx(off, rel=1e-3)
 
 
-def blade_resolved_rig(speed, inflow):
-    """The same rotor as three blade bodies fixed to a hub spinning at OMEGA (prescribed)."""
+def blade_resolved_rig(speed, inflow, *, rotor=ROTOR, collective=THETA, radial_points=6, **load_options):
+    """The same rotor as three blade bodies fixed to a hub spinning at OMEGA (prescribed); the
+    keywords set the rotor_blade loads (also used by tests/test_linear_inflow.py)."""
     blades, joints, loads = [], [], []
-    R = ROTOR["radius"]
+    R = rotor["radius"]
     for k in range(3):
         blades.append({"name": f"b{k}", "mass": 0.1, "inertia": [1e-4, 1e-3, 1e-3]})
         # blade frame: x along the span, y towards the leading edge; the hub turns about +z
         joints.append({"name": f"root{k}", "type": "fixed", "parent": "hub", "child": f"b{k}",
                        "parent_rotation": [{"axis": "z", "angle_deg": 120 * k}], "child_point": [-R / 2, 0, 0]})
-        loads.append({"type": "rotor_blade", "body": f"b{k}", "rotor": ROTOR, "rotor_speed": OMEGA,
-                      "collective": THETA, "density": RHO, "inflow": inflow, "root_point": [-R / 2, 0, 0],
-                      "radial_points": 6})
+        loads.append({"type": "rotor_blade", "body": f"b{k}", "rotor": rotor, "rotor_speed": OMEGA,
+                      "collective": collective, "density": RHO, "inflow": inflow, "root_point": [-R / 2, 0, 0],
+                      "radial_points": radial_points, **load_options})
     return rotorlab.build_model(spec_from_dict({
         "name": "blade-rig", "gravity": 0.0,
         "bodies": [{"name": "carrier", "mass": 10.0, "inertia": [1, 1, 1]},

@@ -49,6 +49,70 @@ def _pad_columns(a: np.ndarray, width: int) -> np.ndarray:
     return a if missing == 0 else np.hstack([a, np.repeat(a[:, -1:], missing, axis=1)])
 
 
+class _Evaluator:
+    """Evaluate a one-output CasADi function repeatedly on numpy arrays, without conversions.
+
+    ``ev(args, out)`` is ``out[...] = fn(*all_args).full().T``: ``args`` are the varying inputs,
+    numpy arrays in CasADi's shape (vectors may be 1-D), ``fixed`` maps input index -> a value that
+    is the same on every call (a column repeated over the mapped columns, as ``fn(...)`` would
+    broadcast it). ``out`` is a writable, C-contiguous float64 array of the transposed output shape
+    (C order (N, ny) == column-major (ny, N)) and receives the result directly.
+
+    Dense functions are evaluated through ``Function.buffer()``: every input is bound as a
+    C-contiguous float64 array holding its nonzeros in column-major order (the C order of the
+    transposed CasADi shape). The buffer reads raw pointers, so every bound array is referenced
+    here until it is rebound, which keeps it alive and unchanged while ``trigger()`` runs. One
+    evaluator per run: nothing is shared between calls or threads. A function with a sparse input
+    or output falls back to ``fn(...).full()`` (same numbers).
+    """
+
+    def __init__(self, fn: ca.Function, fixed: dict[int, object]):
+        self._fn = fn
+        self._fixed = {i: fixed[i] for i in sorted(fixed)}
+        self._varying = [i for i in range(fn.n_in()) if i not in fixed]
+        dense = fn.n_out() == 1 and all(fn.sparsity_in(i).is_dense() for i in range(fn.n_in())) \
+            and fn.sparsity_out(0).is_dense()
+        self._buf = None
+        if not dense:
+            return
+        self._buf, self._trigger = fn.buffer()
+        self._bound: dict[int, np.ndarray] = {}
+        for i, value in self._fixed.items():
+            v = np.asarray(value, dtype=float).reshape(-1, order="F")
+            rows, cols = fn.size_in(i)
+            if v.size == rows and cols > 1:
+                v = np.tile(v, cols)              # repmat(v, 1, cols), column-major
+            self._bind(i, v)
+
+    def _bind(self, i: int, a: np.ndarray) -> None:
+        a = np.ascontiguousarray(a, dtype=float)
+        if a.size != self._fn.nnz_in(i):
+            raise ValueError(f"{self._fn.name()}: input {self._fn.name_in(i)} needs {self._fn.nnz_in(i)} "
+                             f"values, got {a.size}")
+        self._buf.set_arg(i, memoryview(a))
+        self._bound[i] = a                        # after a successful set_arg: the old one stays alive until then
+
+    def __call__(self, args, out: np.ndarray) -> np.ndarray:
+        if self._buf is None:
+            full = list(args)
+            for i, value in self._fixed.items():
+                full.insert(i, value)
+            out[...] = self._fn(*full).full().T
+            return out
+        for i, a in zip(self._varying, args):
+            self._bind(i, np.asarray(a).T)
+        if not (out.dtype == np.float64 and out.flags.c_contiguous and out.flags.writeable
+                and out.size == self._fn.nnz_out(0)):
+            raise ValueError(f"{self._fn.name()}: the output array must be writable, C-contiguous float64 "
+                             f"with {self._fn.nnz_out(0)} values")
+        self._buf.set_res(0, memoryview(out))
+        self._bound[-1] = out
+        self._trigger()
+        if self._buf.ret() != 0:
+            raise RuntimeError(f"evaluation of {self._fn.name()} failed (return code {self._buf.ret()})")
+        return out
+
+
 def _check(x: np.ndarray, max_state: float):
     """Index of the first bad row (non-finite or |x_i| > max_state) or None."""
     bad = ~np.all(np.isfinite(x), axis=1) | np.any(np.abs(x) > max_state, axis=1)
@@ -160,6 +224,9 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
     tn = t0 + h * np.arange(n_steps)
     # inputs at every distinct stage time, stacked per step as vec(U[nu x n_c]) (column-major)
     U_all = np.concatenate([schedule(tn + c * h) for c in stage_times(scheme)], axis=1)
+    evaluate = _Evaluator(fn, {3: pvec, 4: h})   # fresh per run; p and h are the same for every step
+    # every chunk's states written in place: C order (steps, nx) == column-major (nx, steps)
+    X_out = np.empty((-(-n_steps // chunk) * chunk, model.nx))
     states = [x0[None, :]]
     x = x0
     message = ""
@@ -170,7 +237,7 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
         sl = slice(done, done + m)
 
         cols = [_pad_columns(a, chunk) for a in (tn[None, sl], U_all[sl].T)]
-        Xc = fn(x, *cols, pvec, h).full().T[:m]
+        Xc = evaluate([x, *cols], X_out[done:done + chunk])[:m]
         bad = _check(Xc, max_state)
         if bad is not None:
             states.append(Xc[:bad])
@@ -266,13 +333,13 @@ def evaluate_outputs(model, times, X, U, pvec, native: bool = True) -> np.ndarra
     chunk = min(n, _CHUNK)
     fn, _ = _compiled(model, ("outputs", chunk), lambda: model.functions["outputs"].map(chunk),
                       None if native else False)
-    out = []
+    evaluate = _Evaluator(fn, {3: pvec})
+    out = np.empty((-(-n // chunk) * chunk, ny))   # C order (N, ny) == column-major (ny, N), written in place
     for start in range(0, n, chunk):
         sl = slice(start, min(n, start + chunk))
-        m = sl.stop - sl.start
         args = [_pad_columns(a, chunk) for a in (times[None, sl], X[sl].T, U[sl].T)]
-        out.append(fn(*args, pvec).full().T[:m])
-    return np.vstack(out)
+        evaluate(args, out[start:start + chunk])
+    return out[:n]
 
 
 def _make_result(model, times, X, U, pvec, settings, schedule, native, message, wall, duration, t0) -> Result:

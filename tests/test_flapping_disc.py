@@ -349,8 +349,8 @@ def test_hinge_outboard_of_the_root_cutout_is_rejected_with_its_path():
             "loads": [{"type": "rotor_disc", "body": "b", "rotor": {"blades": 3, "radius": 4.0, "root_cutout": 0.05,
                                                                     "chord": 0.2},
                        "rotor_speed": 45.0, "flapping": {"hinge_offset": 0.1, "blade_inertia": 60.0}}]}
-    with pytest.raises(SpecError, match=r"loads.*flapping\.hinge_offset = 0\.1 lies outboard"):
+    with pytest.raises(SpecError, match=r"loads\[0\]: flapping\.hinge_offset = 0\.1 lies outboard"):
         spec_from_dict(spec)
     spec["loads"][0]["flapping"] = {"hinge_offset": 0.0, "blade_inertia": -1.0}
-    with pytest.raises(SpecError, match=r"loads\.flapping: blade_inertia must be > 0"):
+    with pytest.raises(SpecError, match=r"loads\[0\]\.flapping: blade_inertia must be > 0"):
         spec_from_dict(spec)

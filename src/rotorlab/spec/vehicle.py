@@ -11,7 +11,7 @@ import hashlib
 import json
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_serializer, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_serializer, field_validator, model_validator
 
 from .body import BodySpec
 from .derived import DerivedSignalSpec
@@ -90,7 +90,7 @@ class VehicleSpec(BaseModel):
             raise ValueError(f"loads must be a list, got {value!r}")
         registry = load_spec_types()
         out = []
-        for item in value:
+        for index, item in enumerate(value):
             if isinstance(item, LoadSpecBase):
                 out.append(item)
                 continue
@@ -99,7 +99,13 @@ class VehicleSpec(BaseModel):
             kind = item["type"]
             if kind not in registry:
                 raise ValueError(f"unknown load type {kind!r}; known: {sorted(registry)}")
-            out.append(registry[kind].model_validate(item))
+            try:
+                out.append(registry[kind].model_validate(item))
+            except ValidationError as err:
+                # keep the load's index in every error path (loads[2].rotor.chord, not loads.rotor.chord)
+                raise ValidationError.from_exception_data(err.title, [
+                    {"type": e["type"], "loc": (index, *e["loc"]), "input": e["input"],
+                     **({"ctx": e["ctx"]} if "ctx" in e else {})} for e in err.errors()]) from None
         return out
 
     # ---------------------------------------------------------------- whole-vehicle checks

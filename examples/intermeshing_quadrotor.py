@@ -3,7 +3,7 @@
 
 Run from the repository root::
 
-    .venv/bin/python examples/intermeshing_quadrotor.py --out out                 # everything, ~1 min
+    .venv/bin/python examples/intermeshing_quadrotor.py --out out                 # everything, ~15 s
     .venv/bin/python examples/intermeshing_quadrotor.py --out out --modes blade --duration 4 --no-compile
 
 Writes to ``--out``: ``intermeshing-summary.json`` (every number printed below),
@@ -26,9 +26,9 @@ Steps
 4. A 1-cosine gust (``one_minus_cosine_gust``) flown with the feedback on and off; peak deviations.
    A run that diverges stops with a message and keeps (and saves) what it computed.
 
-The disc model's ẋ graph is large (~157 000 operations: 4 rotors × 8 × 12 blade-element points
-× 4 flapping iterations), so gcc would compile its RK4 loop only at -O0, in minutes, and the result
-runs no faster than the CasADi virtual machine; its runs here use ``compiled=False``. The
+The disc model's ẋ graph is small (~3 500 operations: closed-form rotor loads, one flapping
+iteration), and a 10 s flight at 10 ms steps takes well under a second on the CasADi virtual
+machine, less than gcc needs to compile it (~11 s); its runs here use ``compiled=False``. The
 blade-resolved model (~5 600 operations) compiles in seconds and runs natively (``--no-compile``:
 VM for it too, no compiler wait).
 """
@@ -125,7 +125,8 @@ def disc_flapping(model, res, y):
         sol = flapped_disc(rotor, flap, number(load.density), number(inputs[load.rotor_speed]), ca.DM.zeros(3),
                            ca.DM.zeros(3), (theta, 0.0, 0.0),
                            uniform=(0.0, 0.0, 1.0, uniform_inflow(rotor, 0.0, 0.0, theta)),
-                           radial_points=load.radial_points, azimuth_points=load.azimuth_points)
+                           radial_points=load.radial_points, azimuth_points=load.azimuth_points,
+                           closed_form=load.integration == "closed_form")
         out.append([float(b) for b in np.array(ca.evalf(ca.SX(ca.vertcat(*sol.beta)))).ravel()])
     return out
 

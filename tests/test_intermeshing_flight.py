@@ -191,10 +191,11 @@ def test_rate_feedback_gains_follow_K_equals_A_minus_lambda_over_B(disc, disc_ho
         assert design.damping[k] == a and design.control[k] == b
         assert design.gains[k] == pytest.approx((a - POLE) / b, rel=1e-14)
         assert design.gains[k] > 0                       # δ' = δ − K ω opposes the rate: more damping
-    # measured open-loop rate derivatives (1/s): L_p, M_q, N_r of the disc hover
-    assert design.damping["K_pr"] == pytest.approx(-17.75, abs=0.01)
-    assert design.damping["K_pp"] == pytest.approx(-5.00, abs=0.01)
-    assert design.damping["K_py"] == pytest.approx(-0.529, abs=0.001)
+    # measured open-loop rate derivatives (1/s): L_p, M_q, N_r of the disc hover (closed-form rotors;
+    # with the 12 x 8 quadrature −17.748, −4.997, −0.529: tests/test_intermeshing_quadrotor.py)
+    assert design.damping["K_pr"] == pytest.approx(-17.625, abs=0.001)
+    assert design.damping["K_pp"] == pytest.approx(-4.9775, abs=0.001)
+    assert design.damping["K_py"] == pytest.approx(-0.5291, abs=0.001)
 
 
 def test_closed_loop_rate_modes_sit_at_the_designed_pole(disc, disc_hover, design):
@@ -250,11 +251,11 @@ def gust_runs(blade, blade_hover, design):
 def test_rate_feedback_cuts_the_gust_pitch_rate_by_the_damping_ratio(gust_runs, design):
     """A slow gust (2 s) on a first-order rate mode: q ≈ M_gust/|M_q|, so raising |M_q| from 5.0 to
     20 1/s cuts the peak pitch rate by up to 20/5 = 4 (less: the open loop's 0.2 s lag and the
-    attitude coupling). Roll is already damped (L_p = −17.7 1/s): its feedback changes little."""
+    attitude coupling). Roll is already damped (L_p = −17.6 1/s): its feedback changes little."""
     on, off = (peak_deviations(gust_runs[k]) for k in ("on", "off"))
     assert all(r.success for r in gust_runs.values())
     ratio_q = off["q"] / on["q"]
-    assert 2.5 < ratio_q < POLE / design.damping["K_pp"]           # measured 3.3
+    assert 2.5 < ratio_q < POLE / design.damping["K_pp"]           # measured 3.4
     assert off["pitch"] / on["pitch"] > 3.0                          # measured 3.6 (by 3.5 s)
     assert 1.0 < off["p"] / on["p"] < 1.5                            # measured 1.2
     assert on["q"] < 0.045 and off["q"] > 0.11                       # rad/s: 2.0 vs 6.9 deg/s
@@ -356,7 +357,7 @@ def test_example_script_runs_in_its_short_form(tmp_path, design):
     assert summary["design"]["gains"] == pytest.approx(design.gains, rel=1e-9)
     assert summary["trim_blade"]["collective_rad"] == pytest.approx([0.123413] * 4, abs=1e-6)
     assert summary["gust_blade_ratio_off_on"]["q"] > 2.0
-    # the disc's hover coning is the Lock-number closed form γ(θ/8 − λ/6)/ν² (0.3 % measured):
+    # the disc's hover coning is the Lock-number closed form γ(θ/8 − λ/6)/ν² (0.23 % measured):
     # λ = √(C_T/2) from T = W/(4 cos 12°), ν² = 1 + K_β/(I_β Ω²); no cyclic flapping in hover
     theta, omega, R, rho = summary["trim_disc"]["collective_rad"][0], 188.49556, 0.41, 1.225
     thrust = 6.4 * 9.80665 / (4 * math.cos(math.radians(12.0)))

@@ -11,12 +11,15 @@ Rotor frame r_i = shaft · Rz(s ψ) · Rx(β): x the teeter axis, the blades alo
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import rotorlab
 from rotorlab.analysis import TrimTarget, trim
+from rotorlab.sim.inputs import inputs_from_csv
+from rotorlab.sim.scenarios import rate_feedback_gains
 from rotorlab.spec import spec_from_dict
 from rotorlab.vehicles import load_preset
 
@@ -390,13 +393,60 @@ def test_teeter_with_aerodynamic_damping_matches_lock_theory(par):
 # -------------------------------------------------------------------------- blade vs disc
 def test_blade_resolved_and_disc_modes_agree_on_hover_trim(blade, disc, par, hover, hover_disc):
     """Both modes trim hover level with zero differential channels; their collectives differ by
-    0.003° (0.04 %, measured), inside the stated 0.5 %: the disc's blades flap independently and cone
+    9.6e-5 rad = 0.0055° (0.08 %, measured), inside the stated 0.5 %: the disc's blades flap independently and cone
     (β_0 ≈ γ(θ/8 − λ/6)/ν² ≈ 0.8°, an estimate, which the teetering rotor cannot) and its quasi-steady flapping has
-    no 2/rev; the thrust is otherwise the same blade-element quadrature with the same momentum
-    inflow."""
+    no 2/rev; the thrust is otherwise the same blade-element model with the same momentum inflow
+    (integrated in closed form, second order in the small angles: 4.3e-5 rad of the 9.6e-5, see the
+    next test)."""
     assert hover_disc.success and hover_disc.residual_norm < 1e-9
     tb = par["theta_trim"] + hover.values["pitch"]
     td = par["theta_trim"] + hover_disc.values["pitch"]
     assert td == pytest.approx(tb, rel=5e-3)
     for name in ("aileron", "elevator", "rudder", "base.roll", "base.pitch"):
         assert abs(hover_disc.values[name]) < 1e-9
+
+
+def quadrature_disc_spec():
+    """The disc preset with the rotors' blade-element integrals by quadrature (12 azimuth × 8 radial
+    points, four flap/inflow steps) instead of ``integration: closed_form`` (one step)."""
+    spec = load_preset(DISC)
+    loads = [ld.model_copy(update={"integration": "quadrature", "radial_points": 8, "azimuth_points": 12,
+                                   "flapping": ld.flapping.model_copy(update={"iterations": 4})})
+             for ld in spec.loads]
+    return spec.model_copy(update={"loads": loads})
+
+
+def test_closed_form_and_quadrature_disc_rotors_agree(disc, hover_disc):
+    """The preset's closed-form disc loads (second-order small-angle theory) against the same rotors
+    by quadrature, measured (docs/intermeshing-quadrotor.md, "Disc mode"): hover collective
+    9.63e-5 vs 5.35e-5 rad above θ_trim (4.3e-5 rad apart; thrust 16.04 N per rotor in both);
+    L_p −17.625 vs −17.748, M_q −4.9775 vs −4.9970, N_r −0.52913 vs −0.52876 1/s; the control
+    derivatives B_ωδ 0.3-0.4 % apart; over the 2 s aileron doublet of the stick record with the same
+    gains (RK4, 10 ms) the body rates differ by at most 8.6e-4 rad/s (0.4 % of the 0.214 rad/s peak).
+    Tolerances ≈ 3× the measured differences, at least 1e-3 1/s (the pins' resolution). L_p differs
+    most (0.7 %); N_r only by 0.07 %, as the closed form counts the yaw rate over Ω as of order one
+    (the blades' speed Ω + s r), keeping the profile and induced torque's change with r. The
+    quadrature numbers are those the preset had before it switched (pinned)."""
+    quad = rotorlab.build_model(quadrature_disc_spec())
+    assert {ld.integration for ld in quad.spec.loads} == {"quadrature"}
+    hover_quad = trim(quad, TrimTarget(), free_inputs=CHANNELS, x_guess={"base.z": -10.0})
+    assert hover_quad.success and hover_quad.residual_norm < 1e-9
+    p_cf, p_q = hover_disc.values["pitch"], hover_quad.values["pitch"]   # collective − θ_trim [rad]
+    assert p_cf == pytest.approx(9.626e-5, abs=1e-8) and p_q == pytest.approx(5.345e-5, abs=1e-8)
+    assert abs(p_cf - p_q) < 1.3e-4                                  # measured 4.28e-5 rad
+    d_cf, d_q = (rate_feedback_gains(m, h.operating_point, -20.0) for m, h in ((disc, hover_disc), (quad, hover_quad)))
+    assert d_q.damping == pytest.approx({"K_pr": -17.748, "K_pp": -4.997, "K_py": -0.529}, abs=1e-3)
+    measured = {"K_pr": 0.123, "K_pp": 0.0195, "K_py": 3.8e-4}       # |A_cf − A_quad| [1/s]
+    for k, diff in measured.items():
+        assert abs(d_cf.damping[k] - d_q.damping[k]) < max(3 * diff, 1e-3)
+        assert d_cf.control[k] == pytest.approx(d_q.control[k], rel=1.2e-2)   # measured ≤ 0.39 %
+    # the aileron doublet (1-2 s) flown by both with the closed form's gains
+    sticks = inputs_from_csv(Path(__file__).resolve().parents[1] / "examples" / "data" / "intermeshing-sticks.csv",
+                             disc.input_names)
+    rates = {}
+    for label, m, h in (("cf", disc, hover_disc), ("quad", quad, hover_quad)):
+        res = m.simulate(2.0, dt=0.01, x0=h.x, inputs=sticks, p=d_cf.gains, output_dt=0.01, compiled=False)
+        assert res.success
+        rates[label] = np.column_stack([np.asarray(res[f"base.{c}"]) for c in ("wx", "wy", "wz")])
+    assert np.abs(rates["cf"][:, 0]).max() == pytest.approx(0.2136, abs=1e-3)
+    assert np.abs(rates["cf"] - rates["quad"]).max() < 3e-3                # measured 8.6e-4 rad/s

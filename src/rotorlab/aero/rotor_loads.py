@@ -16,6 +16,8 @@ w = −V·z_S, φ = atan2(w, U_T), α = θ − φ, θ = θ_0 + θ_tw(r) + θ_1c 
 ``rotor_disc`` averages N_b dF and y e_r × dF over azimuth (trapezoid, exact for harmonics below the
 number of points) and span (Gauss-Legendre): thrust, in-plane H and Y forces, the roll and pitch
 moments of the lift asymmetry, and the torque (rigid blades; flapping blades: see "Flapping").
+With ``integration: closed_form`` the same integrals are done analytically in second-order
+small-angle theory (:mod:`rotorlab.aero.disc_closed_form`; ~40× fewer graph operations).
 The uniform induced velocity solves Glauert's momentum equation
 λ_i = C_T / (2 sqrt(μ² + (λ_c + λ_i)²)) jointly with the linear-lift BET thrust
 C_T = (σa/2) ∫ [θ(r)(r² + μ²/2) − λ r] dr over the blade (damped Newton iterations unrolled in
@@ -155,7 +157,9 @@ from ..mbd.loads import BodyWrench, LoadContext, force_at_point, register_load_m
 from ..spec.joints import rotation_matrix
 from ..spec.rotor import RotorSpec
 from ..spec.rotor_loads import FlappingSpec, RotorBladeLoadSpec, RotorDiscLoadSpec
+from . import disc_closed_form
 from .bemt import annulus_inflow
+from .disc_closed_form import LinearInflow
 from .inflow import linear_inflow_harmonics, linear_inflow_slopes, pitt_peters_rates
 
 __all__ = ["section_force", "uniform_inflow", "ground_effect_factor", "disc_quadrature", "FlapProperties",
@@ -449,7 +453,7 @@ def flapped_loads(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, 
 
 def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, pitch, *, induced_velocity=None,
                  uniform=None, radial_points: int = 8, azimuth_points: int = 12,
-                 inflow_gradient=None) -> FlappedDisc:
+                 inflow_gradient=None, closed_form: bool = False) -> FlappedDisc:
     r"""Quasi-steady first-harmonic flapping of a disc rotor and its hub loads (module docstring).
 
     Solves the harmonic balance of the flap equation, with uniform inflow jointly with Glauert's
@@ -476,6 +480,9 @@ def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, p
     inflow_gradient : callable, optional
         With ``uniform``: ``λ_i -> (g_1c, g_1s)``, the static linear distribution
         λ_i (1 + g_1c r cos ψ + g_1s r sin ψ) of the solved mean inflow (``inflow_distribution``).
+    closed_form : bool
+        Loads and residual from :mod:`rotorlab.aero.disc_closed_form` instead of the quadrature
+        (``induced_velocity`` then a :class:`~rotorlab.aero.disc_closed_form.LinearInflow`).
 
     Returns
     -------
@@ -488,18 +495,18 @@ def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, p
     if uniform is not None:
         mu, lam_c, kg, lam_guess = uniform
 
-        if inflow_gradient is None:
-            def induced(r, y, c_psi, s_psi):
-                return kg * tip * X[3]
-        else:
-            g_1c, g_1s = inflow_gradient(kg * X[3])
-
-            def induced(r, y, c_psi, s_psi):
-                return kg * tip * X[3] * (1 + r * (g_1c * c_psi + g_1s * s_psi))
+        lam_i = kg * X[3]
+        g_1c, g_1s = (0.0, 0.0) if inflow_gradient is None else inflow_gradient(lam_i)
+        induced = LinearInflow(tip, lam_i, lam_i * g_1c, lam_i * g_1s)
     else:
         induced = induced_velocity
-    sums = flapped_loads(rotor, flap, rho, omega, v_S, w_S, pitch, (X[0], X[1], X[2]), induced, radial_points,
-                         azimuth_points)
+    beta = (X[0], X[1], X[2])
+    if closed_form:
+        if not isinstance(induced, LinearInflow):
+            raise BuildError("closed-form disc loads need an inflow linear in r (LinearInflow), not per-annulus inflow")
+        sums = disc_closed_form.flapped_loads(rotor, flap, rho, omega, v_S, w_S, pitch, beta, induced)
+    else:
+        sums = flapped_loads(rotor, flap, rho, omega, v_S, w_S, pitch, beta, induced, radial_points, azimuth_points)
     G = sums.residual
     if uniform is not None:
         ct = sums.thrust / (rho * math.pi * R**2 * tip**2)
@@ -553,7 +560,10 @@ def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrenc
         lam_0 = 0
         ge = ge_factor
     else:
-        lam_0 = uniform_inflow(rotor, mu, lam_c, th0, ground_factor=ge_factor)
+        # rigid blades: the converged inflow; flapping: only the start of the joint flap-inflow solve
+        # (two steps from the axial root leave residuals <= 1e-14 after the four chord steps there)
+        lam_0 = uniform_inflow(rotor, mu, lam_c, th0, iterations=12 if spec.flapping is None else 2,
+                               ground_factor=ge_factor)
     gradient = None
     if spec.inflow_distribution != "uniform":
         # static linear inflow about the momentum λ_0 (validated: inflow uniform), turned to the
@@ -566,12 +576,16 @@ def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrenc
         g_1c, g_1s = gradient(lam_0)
         lam_1c, lam_1s = lam_0 * g_1c, lam_0 * g_1s
 
-    def induced(r, y, c_psi, s_psi):
-        if spec.inflow == "bemt":
+    if spec.inflow == "bemt":
+        def induced(r, y, c_psi, s_psi):
             return ge * tip * annular[float(r)]
-        return ge * tip * (lam_0 + r * (lam_1c * c_psi + lam_1s * s_psi))
+    else:
+        induced = LinearInflow(tip, ge * lam_0, ge * lam_1c, ge * lam_1s)
 
-    if spec.flapping is None:
+    closed_form = spec.integration == "closed_form"
+    if spec.flapping is None and closed_form:
+        F, M, T, T_1s, T_1c = disc_closed_form.rigid_loads(rotor, rho, omega, v_S, w_S, (th0, th1c, th1s), induced)
+    elif spec.flapping is None:
         F, M, T, T_1s, T_1c = disc_quadrature(rotor, rho, omega, v_S, w_S, (th0, th1c, th1s), induced,
                                               spec.radial_points, spec.azimuth_points)
     else:
@@ -581,7 +595,7 @@ def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrenc
         sol = flapped_disc(rotor, flap, rho, omega, v_S, w_S, (th0, th1c, th1s),
                            induced_velocity=None if uniform else induced, uniform=uniform,
                            radial_points=spec.radial_points, azimuth_points=spec.azimuth_points,
-                           inflow_gradient=gradient)
+                           inflow_gradient=gradient, closed_form=closed_form)
         F, M, T, T_1s, T_1c = sol.force, sol.moment, sol.thrust, sol.thrust_1s, sol.thrust_1c
     if states is not None:
         q_ref = rho * math.pi * R**2 * tip**2

@@ -101,6 +101,22 @@ class RotorDiscLoadSpec(_RotorCommon):
     hub_rotation: list[AxisAngle] = Field(default_factory=list)
     azimuth_points: int = Field(12, ge=4, le=72, description="Azimuth quadrature points (resolves harmonics < this)")
     flapping: FlappingSpec | None = Field(None, description="Quasi-steady tip-path-plane flapping; omitted: rigid blades")
+    integration: Literal["quadrature", "closed_form"] = Field(
+        "quadrature", description="quadrature: the blade-element integrals at azimuth_points x radial_points; "
+                                  "closed_form: the same model integrated analytically in second-order small-angle "
+                                  "theory (rotorlab.aero.disc_closed_form; no stall, no bemt, no reverse flow), "
+                                  "for fast models")
+
+    @model_validator(mode="after")
+    def _closed_form_applies(self):
+        if self.integration == "closed_form":
+            if self.inflow == "bemt":
+                raise ValueError("integration: closed_form needs an inflow linear in r (uniform, pitt_peters or none); "
+                                 "inflow: bemt varies per annulus, use integration: quadrature")
+            if self.rotor.airfoil.cl_max is not None:
+                raise ValueError(f"integration: closed_form has no stall; rotor.airfoil.cl_max = "
+                                 f"{self.rotor.airfoil.cl_max} needs integration: quadrature")
+        return self
 
     @model_validator(mode="after")
     def _hinge_inside_root_cutout(self):

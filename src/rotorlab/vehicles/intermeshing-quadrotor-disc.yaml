@@ -3,7 +3,11 @@
 # fuselage plus the four rotors' masses and azimuth-averaged inertias, about the common centre of
 # mass) and quasi-steady first-harmonic flapping (flapping:), so it runs fast. The teetering rotor
 # with spring k_r maps onto two blades with a central hinge (e = 0) and a spring K_beta = k_r/2
-# each, I_beta = m_b R^2/3, S_beta = m_b R/2 (derivation: docs/intermeshing-quadrotor.md).
+# each, I_beta = m_b R^2/3, S_beta = m_b R/2 (derivation: docs/intermeshing-quadrotor.md). The
+# blade-element integrals are in closed form (integration: closed_form, second-order small-angle
+# theory: rotorlab.aero.disc_closed_form) and one Newton step of the flap/inflow balance; with
+# integration: quadrature (12 x 8 points, four steps) the same rotors differ by the amounts in
+# docs/intermeshing-quadrotor.md, "Disc mode".
 # Frames, layout, rotation senses and the flight control block: as the blade-resolved preset; the
 # hub points are measured from the common centre of mass, 0.03125 m above the fuselage's.
 name: intermeshing-quadrotor-disc
@@ -77,9 +81,8 @@ loads:
     collective: theta_r1
     density: rho
     inflow: uniform
-    radial_points: 8
-    azimuth_points: 12
-    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 4}
+    integration: closed_form
+    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 1}
   - type: rotor_disc
     name: rotor2                  # front right: shaft inclined 12 deg to the right, counterclockwise seen from above
     body: fuselage
@@ -92,9 +95,8 @@ loads:
     collective: theta_r2
     density: rho
     inflow: uniform
-    radial_points: 8
-    azimuth_points: 12
-    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 4}
+    integration: closed_form
+    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 1}
   - type: rotor_disc
     name: rotor3                  # rear left: shaft inclined 12 deg to the left, counterclockwise seen from above
     body: fuselage
@@ -105,9 +107,8 @@ loads:
     collective: theta_r3
     density: rho
     inflow: uniform
-    radial_points: 8
-    azimuth_points: 12
-    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 4}
+    integration: closed_form
+    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 1}
   - type: rotor_disc
     name: rotor4                  # rear right: shaft inclined 12 deg to the right, clockwise seen from above
     body: fuselage
@@ -118,9 +119,8 @@ loads:
     collective: theta_r4
     density: rho
     inflow: uniform
-    radial_points: 8
-    azimuth_points: 12
-    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 4}
+    integration: closed_form
+    flapping: {hinge_offset: 0.0, stiffness: K_beta, blade_inertia: I_beta, blade_first_moment: S_beta, iterations: 1}
 simulation:
   duration: 10.0
   dt: 0.002

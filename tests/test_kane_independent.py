@@ -1,9 +1,10 @@
 """Independent derivation check: rotorlab's equations of motion against Kane's method.
 
-The two preset models ``spherical-double-pendulum`` and ``flapping-rotor-demo`` are written here
-from scratch with ``sympy.physics.mechanics`` (ReferenceFrame, Point, RigidBody, KanesMethod),
-using only the numbers of the preset YAML files (hard-coded below) and the documented
-conventions -- nothing of rotorlab's internals. At seeded random states and inputs we compare
+The two preset models ``spherical-double-pendulum`` (here) and ``flapping-rotor-demo``
+(``benchmarks/kane_flapping_rotor.py``, shared with the PyDy benchmark) are written from scratch
+with ``sympy.physics.mechanics`` (ReferenceFrame, Point, RigidBody, KanesMethod), using only the
+numbers of the preset YAML files (hard-coded) and the documented conventions -- nothing of
+rotorlab's internals. At seeded random states and inputs we compare
 
 * v̇ from ``model.state_derivative`` with the solution of Kane's ``mass_matrix · u̇ = forcing``,
 * q̇ from ``model.state_derivative`` with Kane's kinematic differential equations,
@@ -20,7 +21,10 @@ q carries a Hamilton scalar-first quaternion of R_WB.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,6 +32,22 @@ import sympy as sm
 import sympy.physics.mechanics as me
 
 import rotorlab
+
+
+def _load_kane_flapping_rotor():
+    """``benchmarks/kane_flapping_rotor.py``: the independent Kane model of flapping-rotor-demo,
+    shared with the PyDy benchmark (sympy/numpy only; loaded by path, benchmarks/ is no package)."""
+    name = "kane_flapping_rotor"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module          # before exec: its dataclass looks its module up
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+kfr = _load_kane_flapping_rotor()
 
 RTOL = 1e-9
 N_SAMPLES = 5
@@ -134,18 +154,9 @@ def test_double_pendulum_matches_kanes_method(double_pendulum_kane):
 
 
 # --------------------------------------------------------------------------- flapping rotor
-FUS_MASS, FUS_I = 4.0, (0.08, 0.20, 0.20)
-HUB_MASS, HUB_I = 0.3, (0.0010, 0.0010, 0.0015)
-HUB_POINT = -0.25              # fuselage point hub = (0, 0, -0.25)
-BLADE_MASS, BLADE_I = 0.15, (3.125e-05, 0.006125, 0.006125)
-HINGE_OFFSET = 0.05            # e: flap hinge k at e (cos psi_k, sin psi_k, 0) in hub axes
-HINGE_ON_BLADE = -0.35         # blade point hinge = (-0.35, 0, 0)
-LIFT_ON_BLADE = 0.1625         # blade point three_quarter_span = (0.1625, 0, 0)
-RHO, K_FLAP, C_FLAP, AREA, LIFT_SLOPE = 1.225, 20.0, 0.05, 0.035, 5.7
-
-
 def derive_flapping_rotor(*, lift=True, spring=True, gravity=True):
-    """Free fuselage + hub on a prescribed spin psi(t) about fuselage z + 4 flapping blades.
+    """Free fuselage + hub on a prescribed spin psi(t) about fuselage z + 4 flapping blades
+    (Kane's equations of :func:`kane_flapping_rotor.flapping_rotor_kane`), as numeric functions.
 
     Generalized coordinates: CoM position (x, y, z) in W, 3-2-1 Euler angles (yaw, pitch, roll)
     of R_WB = Rz(yaw) Ry(pitch) Rx(roll), flap angles beta_1..4. Generalized speeds: CoM velocity
@@ -153,70 +164,8 @@ def derive_flapping_rotor(*, lift=True, spring=True, gravity=True):
     i.e. exactly rotorlab's v. The hub azimuth psi is a dynamicsymbol that is not a coordinate
     (explicit time dependence); psi', psi'' are replaced by the inputs Omega, dOmega/dt.
     """
-    t = me.dynamicsymbols._t
-    pos = me.dynamicsymbols("x y z")
-    eul = me.dynamicsymbols("yaw pitch roll")
-    beta = me.dynamicsymbols("beta1:5")
-    u = me.dynamicsymbols("u1:11")
-    psi = me.dynamicsymbols("psi")
-    theta0 = sm.Symbol("theta0")
-    q = list(pos) + list(eul) + list(beta)
-
-    N = me.ReferenceFrame("N")
-    O = me.Point("O")
-    O.set_vel(N, 0)
-
-    # fuselage: orientation by Euler angles, velocities set directly to the chosen speeds
-    B = me.ReferenceFrame("B")
-    B.orient_body_fixed(N, (eul[0], eul[1], eul[2]), "ZYX")
-    w_euler = B.ang_vel_in(N)          # in terms of the Euler rates (for the kinematic eqs)
-    B.set_ang_vel(N, u[3] * B.x + u[4] * B.y + u[5] * B.z)
-    Cf = O.locatenew("Cf", pos[0] * N.x + pos[1] * N.y + pos[2] * N.z)
-    Cf.set_vel(N, u[0] * B.x + u[1] * B.y + u[2] * B.z)
-
-    # hub: at fuselage point (0, 0, -0.25), R_BH = Rz(psi) (prescribed)
-    H = me.ReferenceFrame("H")
-    H.orient_axis(B, B.z, psi)
-    Ch = Cf.locatenew("Ch", HUB_POINT * B.z)
-    Ch.v2pt_theory(Cf, N, B)
-
-    bodies = [me.RigidBody("fuselage", Cf, B, FUS_MASS, (me.inertia(B, *FUS_I), Cf)),
-              me.RigidBody("hub", Ch, H, HUB_MASS, (me.inertia(H, *HUB_I), Ch))]
-    loads = []
-    if gravity:
-        loads += [(Cf, FUS_MASS * G * N.z), (Ch, HUB_MASS * G * N.z)]
-
-    for k in range(4):
-        psik = sm.pi / 2 * k
-        Jk = me.ReferenceFrame(f"J{k + 1}")          # joint frame: R_HJ = Rz(psi_k)
-        Jk.orient_axis(H, H.z, psik)
-        Ak = me.ReferenceFrame(f"A{k + 1}")          # blade frame: R_JA = Ry(beta_k)
-        Ak.orient_axis(Jk, Jk.y, beta[k])
-        hinge = Ch.locatenew(f"G{k + 1}", HINGE_OFFSET * (sm.cos(psik) * H.x + sm.sin(psik) * H.y))
-        hinge.v2pt_theory(Ch, N, H)
-        Ck = hinge.locatenew(f"C{k + 1}", -HINGE_ON_BLADE * Ak.x)
-        Ck.v2pt_theory(hinge, N, Ak)
-        Pk = Ck.locatenew(f"P{k + 1}", LIFT_ON_BLADE * Ak.x)
-        Pk.v2pt_theory(Ck, N, Ak)
-        bodies.append(me.RigidBody(f"blade{k + 1}", Ck, Ak, BLADE_MASS,
-                                   (me.inertia(Ak, *BLADE_I), Ck)))
-        if gravity:
-            loads.append((Ck, BLADE_MASS * G * N.z))
-        if spring:
-            torque = (-K_FLAP * beta[k] - C_FLAP * u[6 + k]) * Jk.y   # beta_k' = u_{7+k}
-            loads += [(Ak, torque), (H, -torque)]
-        if lift:
-            V = Pk.vel(N)
-            v_perp2 = V.dot(Ak.y) ** 2 + V.dot(Ak.z) ** 2
-            L = sm.Rational(1, 2) * RHO * v_perp2 * AREA * LIFT_SLOPE * theta0
-            loads.append((Pk, -L * Ak.z))
-
-    kd = [pos_i.diff(t) - Cf.vel(N).dot(n_i) for pos_i, n_i in zip(pos, (N.x, N.y, N.z), strict=True)]
-    kd += [w_euler.dot(b_i) - u_i for b_i, u_i in zip((B.x, B.y, B.z), u[3:6], strict=True)]
-    kd += [b.diff(t) - ui for b, ui in zip(beta, u[6:], strict=True)]
-    kane = me.KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=kd)
-    kane.kanes_equations(bodies, loads)
-
+    ks = kfr.flapping_rotor_kane(lift=lift, spring=spring, gravity=gravity)
+    kane, t, psi, theta0, q, u = ks.kane, ks.t, ks.psi, ks.theta0, ks.q, ks.u
     qs = sm.symbols("x y z yaw pitch roll beta1:5")
     us = sm.symbols("u1:11")
     psis, Om, dOm = sm.symbols("psi Omega dOmega")
@@ -249,20 +198,6 @@ def derive_flapping_rotor(*, lift=True, spring=True, gravity=True):
         return np.asarray(Mv, float), np.asarray(Fv, float).reshape(-1), qd
 
     return equations
-
-
-def rotation_from_quaternion(qw, qx, qy, qz):
-    """R_WB of the Hamilton, scalar-first unit quaternion."""
-    return np.array([
-        [1 - 2 * (qy**2 + qz**2), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
-        [2 * (qx * qy + qw * qz), 1 - 2 * (qx**2 + qz**2), 2 * (qy * qz - qw * qx)],
-        [2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx**2 + qy**2)]])
-
-
-def euler_zyx_from_rotation(R):
-    """(yaw, pitch, roll) with R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    return (math.atan2(R[1, 0], R[0, 0]), -math.asin(max(-1.0, min(1.0, R[2, 0]))),
-            math.atan2(R[2, 1], R[2, 2]))
 
 
 def _euler_quaternion_rate():
@@ -311,7 +246,7 @@ def random_flapping_rotor_samples(seed, n=N_SAMPLES):
 def kane_flapping_rotor_at(equations, x, inputs):
     """Kane's (M, F, q̇_kane) at rotorlab's state x, plus the Euler angles used."""
     pos, quat, psi, beta, v = x[0:3], x[3:7], x[7], x[8:12], x[12:22]
-    eul = euler_zyx_from_rotation(rotation_from_quaternion(*quat))
+    eul = tuple(float(a) for a in kfr.euler_zyx_from_quaternion(quat))
     qv = np.concatenate([pos, eul, beta])
     Om, dOm, th0 = inputs
     M, F, qdot = equations(qv, v, psi, Om, dOm, th0)

@@ -349,11 +349,30 @@ def _format_modes(modes) -> str:
 # public API
 
 
-def _reachability(A, G, Q, names, what, rtol, pbh_tol, cluster_tol, min_weight, gramian):
+@dataclass(frozen=True)
+class _Duality:
+    """The words of one of the two dual analyses: the property (also the result's flag field),
+    its negation (prefix of the ``*_modes`` / ``*_states`` fields), the weaker property of the
+    hidden modes being stable (a field), the signal set (a field) and the Gramian's name."""
+
+    prop: str
+    hidden: str
+    stable: str
+    signals: str
+    noun: str
+
+
+_CONTROLLABILITY = _Duality("controllable", "uncontrollable", "stabilizable", "inputs", "controllability")
+_OBSERVABILITY = _Duality("observable", "unobservable", "detectable", "outputs", "observability")
+
+
+def _reachability(words: _Duality, result_cls, A, G, Q, state_names, signal_names, rtol, pbh_tol, cluster_tol,
+                  min_weight, gramian):
     """Shared core of :func:`controllability` (A, B, BBᵀ) and :func:`observability` (Aᵀ, Cᵀ, CᵀC):
     rank and hidden modes of (A, G), whether all hidden modes are stable, the Gramian of
-    A W + W Aᵀ + Q = 0 when A is stable, and the note for the message."""
-    res = _analyse(A, G, names, rtol, pbh_tol, cluster_tol, min_weight)
+    A W + W Aᵀ + Q = 0 when A is stable, and the message; returns ``result_cls`` with the field
+    names of ``words``."""
+    res = _analyse(A, G, list(state_names), rtol, pbh_tol, cluster_tol, min_weight)
     n, rank = A.shape[0], res["rank"]
     hidden_stable = all(m.eigenvalue.real < 0 for m in res["modes"])
     W = ev = cond = None
@@ -361,10 +380,28 @@ def _reachability(A, G, Q, names, what, rtol, pbh_tol, cluster_tol, min_weight, 
     if gramian:
         if _stable(A):
             W, ev, cond = _gramian(A, Q)
-            note = f"; {what} Gramian: smallest eigenvalue {ev[0]:.3g}, condition {cond:.3g}"
+            note = f"; {words.noun} Gramian: smallest eigenvalue {ev[0]:.3g}, condition {cond:.3g}"
         else:
             note = "; no Gramian: A is not asymptotically stable (the infinite-horizon Gramian diverges)"
-    return res, n, rank, hidden_stable, W, ev, cond, note
+    signals_txt = ", ".join(signal_names) or f"no {words.signals}"
+    if rank == n:
+        msg = f"{words.prop} from {signals_txt}: rank {rank} of {n}{note}"
+    else:
+        msg = (f"not {words.prop} from {signals_txt}: rank {rank} of {n}; {words.hidden} modes: "
+               f"{_format_modes(res['modes'])}; {'' if hidden_stable else 'not '}{words.stable}{note}")
+    named = {words.prop: rank == n, words.signals: tuple(signal_names), f"{words.hidden}_modes": res["modes"],
+             f"{words.hidden}_states": res["hidden_states"], words.stable: hidden_stable}
+    return result_cls(
+        **named, rank=rank, n_states=n, pbh=res["pbh"], singular_values=res["sv"], tolerance=rtol, gramian=W,
+        gramian_eigenvalues=ev, gramian_condition=cond, message=msg)
+
+
+def _checked_gramian(words: _Duality, A, A_lyap, Q) -> np.ndarray:
+    """W of A_lyap W + W A_lyapᵀ + Q = 0; UnstableSystemError unless A is asymptotically stable."""
+    if not _stable(A):
+        raise UnstableSystemError(f"{words.noun} Gramian: A is not asymptotically stable "
+                                  f"(max Re λ = {np.max(np.linalg.eigvals(A).real):.3g} 1/s)")
+    return _gramian(A_lyap, Q)[0]
 
 
 def controllability(lin: LinearModel, inputs: Sequence[str] | None = None, *, rtol: float = 1e-9,
@@ -402,19 +439,8 @@ def controllability(lin: LinearModel, inputs: Sequence[str] | None = None, *, rt
     """
     sub = _subset(lin, inputs=inputs)
     A, B = np.asarray(sub.A, float), np.asarray(sub.B, float)
-    res, n, rank, stabilizable, W, ev, cond, note = _reachability(
-        A, B, B @ B.T, list(sub.state_names), "controllability", rtol, pbh_tol, cluster_tol, min_weight, gramian)
-    inputs_txt = ", ".join(sub.input_names) or "no inputs"
-    if rank == n:
-        msg = f"controllable from {inputs_txt}: rank {rank} of {n}{note}"
-    else:
-        msg = (f"not controllable from {inputs_txt}: rank {rank} of {n}; uncontrollable modes: "
-               f"{_format_modes(res['modes'])}; {'stabilizable' if stabilizable else 'not stabilizable'}{note}")
-    return ControllabilityResult(
-        controllable=rank == n, rank=rank, n_states=n, inputs=tuple(sub.input_names),
-        uncontrollable_modes=res["modes"], uncontrollable_states=res["hidden_states"], stabilizable=stabilizable,
-        pbh=res["pbh"], singular_values=res["sv"], tolerance=rtol, gramian=W, gramian_eigenvalues=ev,
-        gramian_condition=cond, message=msg)
+    return _reachability(_CONTROLLABILITY, ControllabilityResult, A, B, B @ B.T, sub.state_names, sub.input_names,
+                         rtol, pbh_tol, cluster_tol, min_weight, gramian)
 
 
 def observability(lin: LinearModel, outputs: Sequence[str] | None = None, *, rtol: float = 1e-9,
@@ -441,19 +467,8 @@ def observability(lin: LinearModel, outputs: Sequence[str] | None = None, *, rto
     sub = _subset(lin, outputs=outputs)
     A, C = np.asarray(sub.A, float), np.asarray(sub.C, float)
     # duality: (A, C) observable ⇔ (Aᵀ, Cᵀ) controllable
-    res, n, rank, detectable, W, ev, cond, note = _reachability(
-        A.T, C.T, C.T @ C, list(sub.state_names), "observability", rtol, pbh_tol, cluster_tol, min_weight, gramian)
-    outputs_txt = ", ".join(sub.output_names) or "no outputs"
-    if rank == n:
-        msg = f"observable from {outputs_txt}: rank {rank} of {n}{note}"
-    else:
-        msg = (f"not observable from {outputs_txt}: rank {rank} of {n}; unobservable modes: "
-               f"{_format_modes(res['modes'])}; {'detectable' if detectable else 'not detectable'}{note}")
-    return ObservabilityResult(
-        observable=rank == n, rank=rank, n_states=n, outputs=tuple(sub.output_names),
-        unobservable_modes=res["modes"], unobservable_states=res["hidden_states"], detectable=detectable,
-        pbh=res["pbh"], singular_values=res["sv"], tolerance=rtol, gramian=W, gramian_eigenvalues=ev,
-        gramian_condition=cond, message=msg)
+    return _reachability(_OBSERVABILITY, ObservabilityResult, A.T, C.T, C.T @ C, sub.state_names, sub.output_names,
+                         rtol, pbh_tol, cluster_tol, min_weight, gramian)
 
 
 def controllability_gramian(lin: LinearModel, inputs: Sequence[str] | None = None) -> np.ndarray:
@@ -465,10 +480,8 @@ def controllability_gramian(lin: LinearModel, inputs: Sequence[str] | None = Non
         When A has an eigenvalue with Re λ ≥ 0 (the integral ∫ e^{At} B Bᵀ e^{Aᵀt} dt diverges).
     """
     sub = _subset(lin, inputs=inputs)
-    if not _stable(np.asarray(sub.A)):
-        raise UnstableSystemError("controllability Gramian: A is not asymptotically stable "
-                                  f"(max Re λ = {np.max(np.linalg.eigvals(sub.A).real):.3g} 1/s)")
-    return _gramian(np.asarray(sub.A), np.asarray(sub.B) @ np.asarray(sub.B).T)[0]
+    A, B = np.asarray(sub.A), np.asarray(sub.B)
+    return _checked_gramian(_CONTROLLABILITY, A, A, B @ B.T)
 
 
 def observability_gramian(lin: LinearModel, outputs: Sequence[str] | None = None) -> np.ndarray:
@@ -480,7 +493,5 @@ def observability_gramian(lin: LinearModel, outputs: Sequence[str] | None = None
         When A is not asymptotically stable.
     """
     sub = _subset(lin, outputs=outputs)
-    if not _stable(np.asarray(sub.A)):
-        raise UnstableSystemError("observability Gramian: A is not asymptotically stable "
-                                  f"(max Re λ = {np.max(np.linalg.eigvals(sub.A).real):.3g} 1/s)")
-    return _gramian(np.asarray(sub.A).T, np.asarray(sub.C).T @ np.asarray(sub.C))[0]
+    A, C = np.asarray(sub.A), np.asarray(sub.C)
+    return _checked_gramian(_OBSERVABILITY, A, A.T, C.T @ C)

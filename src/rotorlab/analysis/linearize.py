@@ -460,20 +460,32 @@ def _symbolic(model, reduce_attitude: bool) -> _Symbolic:
 # argument handling
 
 
-def _state(model, x0) -> np.ndarray:
-    if isinstance(x0, Mapping):
-        x = model.make_state(x0)
+def _operating_state(model, x, what: str = "x0") -> np.ndarray:
+    """A checked copy of the state ``x`` (named values for ``model.make_state``, or an array of
+    length nx) with its quaternions normalised; the errors name the argument ``what``. Shared by
+    :func:`linearize` and friends (``x0``) and :func:`rotorlab.analysis.trim.trim` (``x_guess``).
+
+    Raises
+    ------
+    DimensionError
+        An array of the wrong length.
+    OperatingPointError
+        Non-finite entries, or a free joint's quaternion of (near) zero norm.
+    """
+    if isinstance(x, Mapping):
+        x = model.make_state(x)
     else:
-        x = np.asarray(x0, dtype=float).reshape(-1)
+        x = np.asarray(x, dtype=float).reshape(-1)
         if x.size != model.nx:
-            raise DimensionError(f"x must have length nx = {model.nx}, got {x.size}")
+            raise DimensionError(f"{what} must have length nx = {model.nx}, got {x.size}")
         x = x.copy()
     if not np.all(np.isfinite(x)):
-        raise OperatingPointError("x0 has non-finite entries")
-    for sl in model.quaternion_slices:
+        raise OperatingPointError(f"{what} has non-finite entries")
+    for joint, _child, qi in model.free_joints:
+        sl = slice(qi + 3, qi + 7)
         n = np.linalg.norm(x[sl])
         if n < 1e-12:
-            raise OperatingPointError(f"x0: the quaternion {model.state_names[sl.start][:-3]} is zero")
+            raise OperatingPointError(f"{what}: the quaternion of free joint {joint!r} is zero")
         x[sl] /= n
     return x
 
@@ -595,7 +607,7 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
         t = getattr(point, "t", 0.0) if t is None else t
     t = 0.0 if t is None else float(t)
     sym = _symbolic(model, reduce_attitude)
-    x = _state(model, x0)
+    x = _operating_state(model, x0)
     u = _inputs(model, u0)
     pv = model.parameters(p)
     A, B, xidot, Cy, Dy, y0, E, T = sym.evaluate(t, x, u, pv)
@@ -796,7 +808,7 @@ def floquet(model, x0, u0, period: float, *, p=None, t0: float = 0.0, n_steps: i
     n_steps = int(n_steps)
     sym = _symbolic(model, reduce_attitude)
     step = sym.variational_step()
-    x = _state(model, x0)
+    x = _operating_state(model, x0)
     uf = _input_function(model, u0)
     pv = model.parameters(p)
     h = float(period) / n_steps
@@ -916,7 +928,7 @@ def azimuth_averaged(model, x0_of_psi, u0=None, n: int = 36, *, azimuth: str | N
     for k in range(int(n)):
         psi = 2 * math.pi * k / int(n)
         xk = x0_of_psi(psi) if callable(x0_of_psi) else x0_of_psi
-        xk = _state(model, xk)
+        xk = _operating_state(model, xk)
         xk[ia] = psi
         uk = u0(psi) if callable(u0) else u0
         lins.append(linearize(model, xk, uk, p=p, t=t, outputs=outputs, allow_non_equilibrium=True,

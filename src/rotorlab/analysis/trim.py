@@ -70,8 +70,8 @@ import casadi as ca
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ..errors import DimensionError, SpecError, TrimError, UnsupportedJointError
-from .linearize import prescribed_coordinates
+from ..errors import SpecError, TrimError, UnsupportedJointError
+from .linearize import _operating_state, prescribed_coordinates
 
 __all__ = ["TrimTarget", "OperatingPoint", "TrimResult", "trim"]
 
@@ -327,26 +327,11 @@ class _Problem:
         quat_names = {names_x[qi + 3 + k]: j for j, _c, qi in free_joints for k in range(4)}
 
         # ---- guesses
-        if x_guess is None:
-            x0 = model.default_state()
-        elif isinstance(x_guess, Mapping):
-            x0 = model.make_state(x_guess)
-        else:
-            x0 = np.asarray(x_guess, dtype=float).reshape(-1)
-            if x0.size != model.nx:
-                raise DimensionError(f"x_guess must have length nx = {model.nx}, got {x0.size}")
-            x0 = x0.copy()
-        if not np.all(np.isfinite(x0)):
-            raise ValueError("x_guess must be finite")
+        x0 = _operating_state(model, model.default_state() if x_guess is None else x_guess, "x_guess")
         u0 = model.inputs(u_guess)
         if not np.all(np.isfinite(u0)):
             raise ValueError("u_guess must be finite")
-        euler0 = {}
-        for j, _c, qi in free_joints:
-            q = x0[qi + 3: qi + 7]
-            if not np.linalg.norm(q) > 0:
-                raise ValueError(f"x_guess: the quaternion of free joint {j!r} is zero")
-            euler0[j] = list(_quaternion_euler(q))
+        euler0 = {j: list(_quaternion_euler(x0[qi + 3: qi + 7])) for j, _c, qi in free_joints}
 
         # ---- the base and the target
         self.base = None

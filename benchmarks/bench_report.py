@@ -3,7 +3,23 @@ result`` table (imported as a sibling module: the scripts run as ``python benchm
 
 from __future__ import annotations
 
+import sys
 import time
+import traceback
+
+
+def run_and_exit(main, cleanup=None):
+    """Run ``main()`` and exit with its code: a benchmark is a measurement, so only a crash exits
+    non-zero (after printing its traceback); ``cleanup()`` runs either way."""
+    try:
+        code = main()
+    except Exception:
+        traceback.print_exc()
+        code = 1
+    finally:
+        if cleanup is not None:
+            cleanup()
+    sys.exit(code)
 
 
 def timed(fn, repeat: int = 1):

@@ -80,7 +80,6 @@ import shutil
 import sys
 import tempfile
 import time
-import traceback
 import warnings
 from pathlib import Path
 
@@ -100,7 +99,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import pydy_flapping_rotor as pf  # noqa: E402
 import rotorlab  # noqa: E402
-from bench_report import Table  # noqa: E402
+from bench_report import Table, run_and_exit  # noqa: E402
 from rotorlab.model import Model  # noqa: E402
 from rotorlab.sim.compiled import compile_function, compiler_available  # noqa: E402
 from rotorlab.vehicles import load_preset  # noqa: E402
@@ -503,13 +502,10 @@ def main(argv=None):
     return 0
 
 
+def _remove_own_cache():
+    if _OWN_CACHE:
+        shutil.rmtree(_CACHE, ignore_errors=True)
+
+
 if __name__ == "__main__":
-    try:
-        code = main()
-    except Exception:
-        traceback.print_exc()
-        code = 1
-    finally:
-        if _OWN_CACHE:
-            shutil.rmtree(_CACHE, ignore_errors=True)
-    sys.exit(code)
+    run_and_exit(main, cleanup=_remove_own_cache)

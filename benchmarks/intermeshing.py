@@ -36,6 +36,15 @@ step error
 cost
     ``Function.n_instructions()`` of the ẋ graph and the µs per ẋ evaluation inside the RK loop
     (integration wall / (stages × steps)).
+quadrature rows (disc)
+    the disc preset with ``integration: quadrature`` instead of ``closed_form`` (the preset before
+    the closed form): its cost, and how far its flight is from the closed-form reference (model
+    difference, not step error).
+
+Fixed steps and the stick record: the sticks are sampled every 50 ms and interpolated linearly, so
+a step that straddles a sample loses RK4's order at the kink. Steps that divide 50 ms (10, 12.5,
+25 ms) keep it; 20 ms does not, and its error is 20 times that of 25 ms (measured 2.7e-3 against
+1.4e-4 rad/s).
 """
 
 from __future__ import annotations
@@ -43,9 +52,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import sys
 import time
-import traceback
 import warnings
 from pathlib import Path
 
@@ -53,7 +60,7 @@ import casadi as ca
 import numpy as np
 
 import rotorlab
-from bench_report import Table
+from bench_report import Table, run_and_exit
 from rotorlab.analysis import TrimTarget, trim
 from rotorlab.model import Model
 from rotorlab.sim.compiled import compiler_available
@@ -105,10 +112,11 @@ def common_samples(ta, tb, tol=1e-9):
     return np.flatnonzero(ok), ib[ok]
 
 
-def coarse_disc(model, radial, azimuth, iterations):
-    """The disc preset with another rotor_disc quadrature (same physics otherwise)."""
+def quadrature_disc(model, radial, azimuth, iterations):
+    """The disc preset with its rotor_disc integrals by quadrature instead of in closed form (same
+    blade-element model without the small-angle and second-order approximations)."""
     spec = model.spec
-    loads = [ld.model_copy(update={"radial_points": radial, "azimuth_points": azimuth,
+    loads = [ld.model_copy(update={"integration": "quadrature", "radial_points": radial, "azimuth_points": azimuth,
                                    "flapping": ld.flapping.model_copy(update={"iterations": iterations})})
              for ld in spec.loads]
     return Model(spec.model_copy(update={"loads": loads}))
@@ -123,7 +131,7 @@ def main(argv=None):
     wall0 = time.perf_counter()
     T = 2.0 if quick else 10.0
     # warm repeats (best of): the blade runs are short and the shared machine's load is noisy
-    reps = {"blade": 1, "disc": 1} if quick else {"blade": 7, "disc": 3}
+    reps = {"blade": 1, "disc": 1} if quick else {"blade": 7, "disc": 7}
     print(f"rotorlab intermeshing-quadrotor benchmark -- {T:g} s of the stick record{' (QUICK MODE)' if quick else ''}")
     print(f"python {platform.python_version()}, rotorlab {rotorlab.__version__}, casadi {ca.__version__}, "
           f"cores {os.cpu_count()}, C compiler {compiler_available()}, load average {os.getloadavg()[0]:.1f}")
@@ -131,10 +139,8 @@ def main(argv=None):
         print("QUICK MODE: 2 s instead of 10 s, references on the CasADi VM -- PASS/FAIL indicative only.")
     table = Table()
 
-    # the rate-feedback gains, designed on the disc preset's hover trim as in the example. --quick: on
-    # the blade-resolved preset at azimuth 0, whose Jacobians are far cheaper; only a smoke run, since
-    # one azimuth is not the rotor average (K_pr 0.040 there vs 0.0056 on the disc; K_pp, K_py within 17 %)
-    design_mode = "blade" if quick else "disc"
+    # the rate-feedback gains, designed on the disc preset's hover trim as in the example
+    design_mode = "disc"
     print(f"designing the rate loops on the {design_mode} hover trim ...", flush=True)
     t0 = time.perf_counter()
     design_model = rotorlab.load(PRESETS[design_mode])
@@ -155,9 +161,10 @@ def main(argv=None):
         ladders = {"blade": [("rk8", 2e-2, None), ("rk8", 1.25e-2, None), ("rk8", 1e-2, None), ("rk8", 5e-3, None),
                              ("rk4", 5e-3, None), ("rk4", 4e-3, None), ("rk4", 2.5e-3, None), ("rk4", 1e-3, None),
                              ("rk4", 2e-4, None)],
-                   "disc": [("rk4", 2e-2, False), ("rk4", 1e-2, False), ("rk4", 5e-3, False), ("rk4", 1e-2, None)]}
+                   "disc": [("rk4", 5e-2, None), ("rk4", 2.5e-2, None), ("rk4", 2e-2, None), ("rk4", 1.25e-2, None),
+                            ("rk4", 1e-2, None), ("rk4", 1e-2, False)]}
         refs = {"blade": (("rk8", 2.5e-4, None), ("rk8", 5e-4, None)),
-                "disc": (("rk4", 1.25e-3, False), ("rk4", 2.5e-3, False))}
+                "disc": (("rk4", 1.25e-3, None), ("rk4", 2.5e-3, None))}
 
     for mode, name in PRESETS.items():
         print(f"{mode}: building {name} ...", flush=True)
@@ -219,23 +226,22 @@ def main(argv=None):
             table.add("  wall time the target allows / measured", f"{fmt_s(need)} / {fmt_s(T / rtf)}")
 
         if mode == "disc" and not quick:
-            # what dominates: the rotor_disc quadrature (4 rotors x radial x azimuth points x flapping
-            # iterations, unrolled in the graph). Coarser quadratures, same physics otherwise:
-            table.add("  what dominates: rotor_disc quadrature, 4 rotors x 8 radial x 12 azimuth x 4 iterations",
-                      f"{n_ops:,} ops")
-            for (nr, na, it), compiled in (((4, 6, 2), False), ((2, 4, 1), None)):
+            # the same rotors by quadrature (the preset before integration: closed_form): what the
+            # closed form saves, and how far the two models' flights differ
+            for (nr, na, it), compiled in (((8, 12, 4), False), ((2, 4, 1), None)):
                 print(f"disc: quadrature {nr} x {na} x {it} ...", flush=True)
-                coarse = coarse_disc(model, nr, na, it)
-                sticks_c, x0_c = inputs_from_csv(STICKS, coarse.input_names), coarse.default_state()
-                first_c, _ = run("rk4", 1e-2, compiled, coarse, sticks_c, x0_c)
-                wall_c, r_c = min((run("rk4", 1e-2, compiled, coarse, sticks_c, x0_c) for _ in range(reps[mode])),
+                quad = quadrature_disc(model, nr, na, it)
+                sticks_q, x0_q = inputs_from_csv(STICKS, quad.input_names), quad.default_state()
+                first_q, _ = run("rk4", 1e-2, compiled, quad, sticks_q, x0_q)
+                wall_q, r_q = min((run("rk4", 1e-2, compiled, quad, sticks_q, x0_q) for _ in range(1)),
                                   key=lambda a: a[0])
-                e_rate, e_angle = errors(r_c, ref)
-                where = "gcc" if r_c.metadata["compiled"] else "CasADi VM"
-                table.add(f"  same preset, {nr} radial x {na} azimuth x {it} iterations: RK4 10 ms ({where})",
-                          f"{coarse.functions['xdot'].n_instructions():,} ops, {T / wall_c:.0f}x real time "
-                          f"(first call {fmt_s(first_c)}), differs from the reference by {e_rate:.1e} rad/s, "
-                          f"{e_angle:.1e} rad")
+                e_rate, e_angle = errors(r_q, ref)
+                where = "gcc" if r_q.metadata["compiled"] else "CasADi VM"
+                table.add(f"  same rotors by quadrature, {nr} radial x {na} azimuth x {it} iterations: RK4 10 ms "
+                          f"({where})",
+                          f"{quad.functions['xdot'].n_instructions():,} ops, {T / wall_q:.1f}x real time "
+                          f"(first call {fmt_s(first_q)}); its flight differs from the closed form's by "
+                          f"{e_rate:.1e} rad/s, {e_angle:.1e} rad")
     print()
     table.print()
     print(f"\naccuracy required of the target row's step: body rates <= {ACCURACY['rate']:g} rad/s and attitude "
@@ -245,9 +251,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    try:
-        code = main()
-    except Exception:
-        traceback.print_exc()
-        code = 1
-    sys.exit(code)
+    run_and_exit(main)

@@ -80,3 +80,27 @@ def test_rk8_converges_at_eighth_order(double_pendulum):
               for dt in (0.1, 0.05, 0.025)]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all((orders > 7.3) & (orders < 9.0)), (orders, errors)
+
+
+def test_implicit_adaptive_schemes_with_the_compiled_jacobian_agree_with_rk8():
+    """Radau and BDF (scipy) get the exact Jacobian of the graph through the zero-copy evaluator
+    (a C-order array holding J column-major, transposed back); a damped pendulum at 0.5 rad agrees
+    with compiled RK8 at 1 ms to 1e-6 rad, and Jacobian evaluations are used."""
+    spec, _ = compound_pendulum(damping=0.05)
+    model = rotorlab.build_model(spec)
+    x0 = model.make_state({"pivot.angle": 0.5})
+    ref = model.simulate(3.0, dt=1e-3, x0=x0, method="rk8", output_dt=0.05)
+    for scheme in ("Radau", "BDF"):
+        r = model.simulate(3.0, dt=0.05, x0=x0, method="adaptive", scheme=scheme, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(r["pivot.angle"], ref["pivot.angle"], atol=1e-6)
+        assert r.metadata["njev"] > 0
+    # the buffer-evaluated Jacobian is J itself, not Jᵀ (J is not symmetric here)
+    from rotorlab.sim.simulate import _Evaluator, _jacobian_function
+    jac_fn = _jacobian_function(model)
+    p = model.default_parameters()
+    x = model.make_state({"pivot.angle": 0.5, "pivot.angle_rate": 0.3})
+    plain = jac_fn(0.0, x, model.default_input(), p).full()
+    buffered = _Evaluator(jac_fn, {3: p})([np.array([0.0]), x, model.default_input()],
+                                          np.empty((model.nx, model.nx))).T
+    assert not np.allclose(plain, plain.T)
+    np.testing.assert_array_equal(buffered, plain)

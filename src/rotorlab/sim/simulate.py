@@ -266,15 +266,21 @@ def _run_adaptive(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, c
     def u_at(t):
         return const_u if const_u is not None else schedule(t)[0]
 
+    # zero-copy evaluation (as the fixed-step loop): a Python-level fn(...) call spends ~100 µs in
+    # numpy <-> DM conversions, for a right-hand side that costs a few µs compiled
+    rhs = _Evaluator(xdot, {3: pvec})
+
     def fun(t, x):
-        return np.asarray(xdot(t, x, u_at(t), pvec)).reshape(-1)
+        return rhs([np.array([t]), x, u_at(t)], np.empty(model.nx))
 
     kwargs = {}
     if scheme in ("Radau", "BDF", "LSODA"):
         jac_fn, _ = _compiled(model, ("xdot_jac",), lambda: _jacobian_function(model), compiled)
+        jac_ev = _Evaluator(jac_fn, {3: pvec})
 
         def jac(t, x):
-            return np.asarray(jac_fn(t, x, u_at(t), pvec))
+            # the buffer holds J column-major, i.e. Jᵀ in C order
+            return jac_ev([np.array([t]), x, u_at(t)], np.empty((model.nx, model.nx))).T
         kwargs["jac"] = jac
     t_end = t0 + duration
     n_out = int(math.floor(duration / out_dt + 1e-9))
@@ -322,7 +328,7 @@ def _run_adaptive(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, c
 
 def _jacobian_function(model) -> ca.Function:
     (t, x, u, p), xdot = model._xdot_expr
-    return ca.Function("xdot_jac", [t, x, u, p], [ca.jacobian(xdot, x)], ["t", "x", "u", "p"], ["J"])
+    return ca.Function("xdot_jac", [t, x, u, p], [ca.densify(ca.jacobian(xdot, x))], ["t", "x", "u", "p"], ["J"])
 
 
 def evaluate_outputs(model, times, X, U, pvec, native: bool = True) -> np.ndarray:

@@ -247,10 +247,21 @@ def test_ctrl_c_on_a_process_pool_sweep_keeps_the_finished_points_for_the_rerun(
     proc = subprocess.Popen([sys.executable, "-c", SWEEP_SCRIPT, str(vehicle), str(out)], start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    def finished_points():
+        # the checkpoint is written to a temporary file and renamed: reading it is safe
+        try:
+            with xr.open_dataset(out) as ds:
+                return int(ds.attrs["points_ok"])
+        except (OSError, ValueError, KeyError):
+            return 0
+
     try:
+        # interrupt once the pool is working (points saved), not while it forks its workers: a
+        # SIGINT during fork() lands in logging's at-fork hook, where Python ignores it
         deadline = time.monotonic() + 120
-        while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
+        while finished_points() == 0 and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.05)
+        assert proc.poll() is None, "the sweep finished before it could be interrupted"
         os.killpg(proc.pid, signal.SIGINT)
         _, err = proc.communicate(timeout=60)
     finally:

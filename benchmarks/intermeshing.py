@@ -60,7 +60,7 @@ import casadi as ca
 import numpy as np
 
 import rotorlab
-from bench_report import Table, run_and_exit
+from bench_report import Table, run_and_exit, timed
 from rotorlab.analysis import TrimTarget, trim
 from rotorlab.model import Model
 from rotorlab.sim.compiled import compiler_available
@@ -122,6 +122,17 @@ def quadrature_disc(model, radial, azimuth, iterations):
     return Model(spec.model_copy(update={"loads": loads}))
 
 
+CALIBRATION_REFERENCE = "59.6 ms on 2026-12-16, when this benchmark measured blade 186x and disc 1571x"
+
+
+def machine_calibration() -> str:
+    """A fixed compiled workload, timed here, to read this run's figures against other runs'."""
+    model = rotorlab.load("flapping-rotor-demo")
+    model.simulate(10.0, dt=1e-3, method="rk4")
+    _, best = timed(lambda: model.simulate(10.0, dt=1e-3, method="rk4"), repeat=5)
+    return f"{best * 1e3:.1f} ms (reference: {CALIBRATION_REFERENCE})"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="2 s runs, short ladders, VM references (smoke run)")
@@ -138,6 +149,8 @@ def main(argv=None):
     if quick:
         print("QUICK MODE: 2 s instead of 10 s, references on the CasADi VM -- PASS/FAIL indicative only.")
     table = Table()
+    table.section("machine speed now (the shared VM's speed varies; compare before reading the targets)")
+    table.add("calibration: flapping-rotor-demo, 10 s RK4 at 1 ms, gcc, best of 5", machine_calibration())
 
     # the rate-feedback gains, designed on the disc preset's hover trim as in the example
     design_mode = "disc"

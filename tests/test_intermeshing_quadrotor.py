@@ -450,3 +450,19 @@ def test_closed_form_and_quadrature_disc_rotors_agree(disc, hover_disc):
         rates[label] = np.column_stack([np.asarray(res[f"base.{c}"]) for c in ("wx", "wy", "wz")])
     assert np.abs(rates["cf"][:, 0]).max() == pytest.approx(0.2136, abs=1e-3)
     assert np.abs(rates["cf"] - rates["quad"]).max() < 3e-3                # measured 8.6e-4 rad/s
+
+
+def test_four_gauss_points_per_blade_reproduce_eight_in_hover(blade, hover):
+    """The preset's 4 radial Gauss points per blade (a speed choice, docs/presets.md) against the
+    default 8: the hover trim collective differs by 2.2e-7 rad (measured); required below 1e-6 rad,
+    with the differential channels still zero."""
+    from rotorlab.model import Model
+    spec = blade.spec
+    loads = [ld.model_copy(update={"radial_points": 8}) if ld.type == "rotor_blade" else ld for ld in spec.loads]
+    assert all(ld.radial_points == 4 for ld in spec.loads if ld.type == "rotor_blade")
+    eight = Model(spec.model_copy(update={"loads": loads}))
+    fine = trim(eight, TrimTarget(), free_inputs=CHANNELS, x_guess={"base.z": -10.0})
+    assert fine.success
+    assert abs(fine.values["pitch"] - hover.values["pitch"]) < 1e-6
+    for name in ("aileron", "elevator", "rudder"):
+        assert abs(fine.values[name]) < 1e-9

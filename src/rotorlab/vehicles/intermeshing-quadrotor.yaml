@@ -129,6 +129,7 @@ loads:
     collective: theta_r1
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor1b             # blade B of rotor 1, span along -y of the rotor
     body: rotor1
@@ -139,6 +140,7 @@ loads:
     collective: theta_r1
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor2a             # blade A of rotor 2, span along +y of the rotor
     body: rotor2
@@ -151,6 +153,7 @@ loads:
     collective: theta_r2
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor2b             # blade B of rotor 2, span along -y of the rotor
     body: rotor2
@@ -161,6 +164,7 @@ loads:
     collective: theta_r2
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor3a             # blade A of rotor 3, span along +y of the rotor
     body: rotor3
@@ -171,6 +175,7 @@ loads:
     collective: theta_r3
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor3b             # blade B of rotor 3, span along -y of the rotor
     body: rotor3
@@ -181,6 +186,7 @@ loads:
     collective: theta_r3
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor4a             # blade A of rotor 4, span along +y of the rotor
     body: rotor4
@@ -191,6 +197,7 @@ loads:
     collective: theta_r4
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
   - type: rotor_blade
     name: rotor4b             # blade B of rotor 4, span along -y of the rotor
     body: rotor4
@@ -201,6 +208,7 @@ loads:
     collective: theta_r4
     density: rho
     inflow: uniform
+    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
 simulation:
   duration: 2.0
   dt: 0.0002

@@ -32,9 +32,9 @@ computer algebra on the model's own kinematics rather than copied from a book:
 
 The result is a polynomial of a few hundred terms per rotor in the nondimensional hub velocity
 v_S/ΩR, rates ω_S/Ω, pitch, flap and inflow harmonics, evaluated in the graph. Against the
-nonlinear quadrature the approximation costs the φ² and ε³ terms (measured in
-``tests/test_disc_closed_form.py`` and docs/rotors.md); it is exact for the polynomial model
-(checked there against a fine quadrature of the same truncated integrand).
+nonlinear quadrature the approximation costs the φ² and ε³ terms: the difference falls as ε³
+(``tests/test_disc_closed_form.py``, which also checks the hover integrals of linear theory to
+round-off; numbers in docs/rotors.md).
 
 Inflow must be linear in r (uniform, ``inflow_distribution``, Pitt-Peters or none); ``bemt``
 (per-annulus inflow) needs the quadrature.

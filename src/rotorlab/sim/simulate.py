@@ -225,9 +225,9 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
     # inputs at every distinct stage time, stacked per step as vec(U[nu x n_c]) (column-major)
     U_all = np.concatenate([schedule(tn + c * h) for c in stage_times(scheme)], axis=1)
     evaluate = _Evaluator(fn, {3: pvec, 4: h})   # fresh per run; p and h are the same for every step
-    # every chunk's states written in place: C order (steps, nx) == column-major (nx, steps)
-    X_out = np.empty((-(-n_steps // chunk) * chunk, model.nx))
-    states = [x0[None, :]]
+    # x0, then every chunk's states written in place: C order (steps, nx) == column-major (nx, steps)
+    X_out = np.empty((1 + -(-n_steps // chunk) * chunk, model.nx))
+    X_out[0] = x0
     x = x0
     message = ""
     bar = _progress(progress, n_steps)
@@ -237,21 +237,19 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
         sl = slice(done, done + m)
 
         cols = [_pad_columns(a, chunk) for a in (tn[None, sl], U_all[sl].T)]
-        Xc = evaluate([x, *cols], X_out[done:done + chunk])[:m]
+        Xc = evaluate([x, *cols], X_out[1 + done:1 + done + chunk])[:m]
         bad = _check(Xc, max_state)
         if bad is not None:
-            states.append(Xc[:bad])
             message = _describe_blowup(model, Xc[bad], tn[done + bad] + h, max_state)
             done += bad
             break
-        states.append(Xc)
         x = Xc[-1]
         done += m
         if bar is not None:
             bar.update(bar.task_ids[0], completed=done)
     if bar is not None:
         bar.stop()
-    X = np.vstack(states)
+    X = X_out[:1 + done]                           # x0 and the states kept (up to a blow-up)
     times = t0 + h * np.arange(X.shape[0])
     keep = np.arange(0, X.shape[0], stride)
     return times[keep], X[keep], native, message, h

@@ -254,9 +254,9 @@ class ClosedFormRotor:
 
     terms: dict
 
-    def evaluate(self, values: dict) -> dict:
-        """Each quantity at ``values`` (symbol -> number or casadi.SX). Terms containing a symbol
-        whose value is the number 0 are skipped; monomials are shared between quantities."""
+    def evaluate(self, values: dict, names) -> dict:
+        """The quantities ``names`` at ``values`` (symbol -> number or casadi.SX). Terms containing
+        a symbol whose value is the number 0 are skipped; monomials are shared between quantities."""
         vals = [values.get(k, 0.0) for k in STATE_SYMBOLS]
         is_zero = [isinstance(v, (int, float)) and v == 0 for v in vals]
         monomials = {(0,) * len(vals): 1.0}
@@ -271,9 +271,9 @@ class ClosedFormRotor:
             return got
 
         out = {}
-        for name, terms in self.terms.items():
+        for name in names:
             acc = 0.0
-            for m, coef in terms:
+            for m, coef in self.terms[name]:
                 if any(n and zero for n, zero in zip(m, is_zero)):
                     continue
                 acc = acc + coef * monomial(m)
@@ -310,10 +310,15 @@ def _closed_form_cached(s: int, airfoil: tuple, moments: tuple) -> ClosedFormRot
     return ClosedFormRotor(terms)
 
 
+@cache
+def _max_span_power(s: int) -> int:
+    """Highest power of r in the integrands: the rotor moments C[k, m] needed go up to it."""
+    return max(m[SYMBOLS.index("r")] for poly in disc_integrands(s).values() for m in poly)
+
+
 def closed_form_rotor(rotor: RotorSpec) -> ClosedFormRotor:
     """The closed form of ``rotor`` (cached per rotation sense, airfoil and chord/twist moments)."""
-    max_power = max(m[SYMBOLS.index("r")] for poly in disc_integrands(int(rotor.rotation)).values() for m in poly)
-    C = rotor_moments(rotor, max_power)
+    C = rotor_moments(rotor, _max_span_power(int(rotor.rotation)))
     af = rotor.airfoil
     airfoil = (af.lift_slope, af.alpha_zero_lift, af.cd0, af.cd1, af.cd2)
     return _closed_form_cached(int(rotor.rotation), airfoil, tuple(map(tuple, C.tolist())))
@@ -332,16 +337,30 @@ def _vec(parts):
     return ca.vertcat(*parts)
 
 
+_XYZ = ("x", "y", "z")
+_HARMONICS = ("0", "1c", "1s")
+_SHARED = [f"aero_force_{k}" for k in _XYZ] + ["aero_thrust_1s", "aero_thrust_1c"]
+_RIGID = _SHARED + [f"aero_rigid_moment_{k}" for k in _XYZ]
+_FLAPPED = (_SHARED + [f"{q}_{k}" for q in ("aero_flap_moment", "spring", "inertia_moment") for k in _XYZ]
+            + [f"{q}_{h}" for q in ("aero_flap", "inertia_hinge", "inertia_blade") for h in _HARMONICS])
+
+
+def _evaluate(rotor: RotorSpec, rho, omega, v_S, w_S, pitch, beta, inflow: LinearInflow, hinge_offset, names):
+    """The quantities ``names`` of ``rotor`` at this operating point, and the loads every mode shares:
+    (values, force reference N_b ρ Ω² R⁴, hub force, thrust, thrust_1s, thrust_1c), S axes."""
+    R = rotor.radius
+    q = closed_form_rotor(rotor).evaluate(_state_values(omega, R, v_S, w_S, pitch, beta, inflow, hinge_offset), names)
+    f_ref = rotor.blades * rho * omega**2 * R**4
+    F = f_ref * _vec([q[f"aero_force_{k}"] for k in _XYZ])
+    return q, f_ref, F, -F[2], f_ref * R * q["aero_thrust_1s"], f_ref * R * q["aero_thrust_1c"]
+
+
 def rigid_loads(rotor: RotorSpec, rho, omega, v_S, w_S, pitch, inflow: LinearInflow):
     """Closed-form loads of rigid blades, as :func:`~rotorlab.aero.rotor_loads.disc_quadrature`:
     (force, moment about the hub, thrust, thrust_1s, thrust_1c), S axes."""
-    R = rotor.radius
-    q = closed_form_rotor(rotor).evaluate(_state_values(omega, R, v_S, w_S, pitch, (0.0, 0.0, 0.0), inflow, 0.0))
-    nb = rotor.blades
-    f_ref = nb * rho * omega**2 * R**4
-    F = f_ref * _vec([q[f"aero_force_{k}"] for k in "xyz"])
-    M = f_ref * R * _vec([q[f"aero_rigid_moment_{k}"] for k in "xyz"])
-    return F, M, -F[2], f_ref * R * q["aero_thrust_1s"], f_ref * R * q["aero_thrust_1c"]
+    q, f_ref, F, T, T_1s, T_1c = _evaluate(rotor, rho, omega, v_S, w_S, pitch, (0.0, 0.0, 0.0), inflow, 0.0, _RIGID)
+    M = f_ref * rotor.radius * _vec([q[f"aero_rigid_moment_{k}"] for k in _XYZ])
+    return F, M, T, T_1s, T_1c
 
 
 def flapped_loads(rotor: RotorSpec, flap, rho, omega, v_S, w_S, pitch, beta, inflow: LinearInflow):
@@ -349,20 +368,16 @@ def flapped_loads(rotor: RotorSpec, flap, rho, omega, v_S, w_S, pitch, beta, inf
     (returns its :class:`~rotorlab.aero.rotor_loads.FlappedLoads`)."""
     from .rotor_loads import FlappedLoads
 
-    R = rotor.radius
-    e = flap.hinge_offset
+    R, nb = rotor.radius, rotor.blades
     I_b, S_b, K_b = flap.blade_inertia, flap.blade_first_moment, flap.stiffness
-    q = closed_form_rotor(rotor).evaluate(_state_values(omega, R, v_S, w_S, pitch, beta, inflow, e))
-    nb = rotor.blades
-    f_ref = nb * rho * omega**2 * R**4
-    F = f_ref * _vec([q[f"aero_force_{k}"] for k in "xyz"])
-    M = (f_ref * R * _vec([q[f"aero_flap_moment_{k}"] for k in "xyz"])
-         + nb * K_b * _vec([q[f"spring_{k}"] for k in "xyz"])
-         - nb * S_b * R * omega**2 * _vec([q[f"inertia_moment_{k}"] for k in "xyz"]))
+    q, f_ref, F, T, T_1s, T_1c = _evaluate(rotor, rho, omega, v_S, w_S, pitch, beta, inflow, flap.hinge_offset,
+                                           _FLAPPED)
+    M = (f_ref * R * _vec([q[f"aero_flap_moment_{k}"] for k in _XYZ])
+         + nb * K_b * _vec([q[f"spring_{k}"] for k in _XYZ])
+         - nb * S_b * R * omega**2 * _vec([q[f"inertia_moment_{k}"] for k in _XYZ]))
     # flap equation residual E/(I_β Ω²) = (M_in + K_β β − M_a)/(I_β Ω²), harmonics (module rotor_loads)
     lock = rho * R**5 / I_b
     stiffness = K_b / (I_b * omega**2)
     residual = [-(S_b * R / I_b) * q[f"inertia_hinge_{h}"] - q[f"inertia_blade_{h}"] + stiffness * b
-                - lock * q[f"aero_flap_{h}"] for h, b in zip(("0", "1c", "1s"), beta)]
-    return FlappedLoads(F, M, -F[2], f_ref * R * q["aero_thrust_1s"], f_ref * R * q["aero_thrust_1c"],
-                        _vec(residual))
+                - lock * q[f"aero_flap_{h}"] for h, b in zip(_HARMONICS, beta)]
+    return FlappedLoads(F, M, T, T_1s, T_1c, _vec(residual))

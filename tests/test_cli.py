@@ -184,3 +184,45 @@ def test_linearize_refuses_a_point_that_is_not_an_equilibrium(tmp_path):
     assert r.exit_code == 2 and "not an equilibrium" in r.output
     r = run("linearize", "spherical-double-pendulum", "--at", str(op), "--allow-non-equilibrium")
     assert r.exit_code == 0
+
+
+def test_rotor_performance_saves_what_the_library_computes(tmp_path):
+    """The CSV holds the library's sweep to 8 significant figures; the console table fits 80
+    columns without an ellipsis hiding an exponent; the coaxial pair is torque balanced."""
+    import pandas as pd
+
+    from rotorlab.aero.performance import rotor_performance
+    from rotorlab.spec.rotor_io import load_rotor_file
+    out, plot = tmp_path / "h2.csv", tmp_path / "h2.png"
+    r = run("rotor-performance", "harrington-rotor-2", "--collective", "0:12:6", "--coaxial", "--annuli", "20",
+            "--out", str(out), "--plot", str(plot))
+    assert r.exit_code == 0, r.output
+    assert "…" not in r.stdout and max(len(line) for line in r.stdout.splitlines()) <= 80
+    assert plot.stat().st_size > 10_000
+    table = pd.read_csv(out, comment="#")
+    ref = rotor_performance(load_rotor_file("harrington-rotor-2"), np.radians([0.0, 6.0, 12.0]), coaxial=True,
+                            n_annuli=20)
+    np.testing.assert_allclose(table["CT"], ref["CT"], rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(table["CP"], ref["CP"], rtol=1e-7)
+    np.testing.assert_allclose(table["collective_lower_deg"], np.degrees(ref["collective_lower"]), rtol=1e-7,
+                               atol=1e-6)
+    assert np.all(np.abs(table["torque_imbalance_Nm"]) < 1e-6 * table["torque_Nm"])
+    # FM = C_T^1.5 / (sqrt(2) C_P) on one disc, the single-rotor definition the data file uses
+    np.testing.assert_allclose(table["FM"], table["CT"] ** 1.5 / (np.sqrt(2) * table["CP"]), rtol=1e-6)
+
+
+def test_rotor_performance_json_and_rpm_scaling():
+    """At another rotor speed C_T(θ) is unchanged (same Reynolds-free polar) and thrust scales
+    with Ω²."""
+    a = json.loads(run("rotor-performance", "harrington-rotor-2", "--collective", "8", "--annuli", "20",
+                       "--json").stdout)
+    b = json.loads(run("rotor-performance", "harrington-rotor-2", "--collective", "8", "--annuli", "20",
+                       "--rpm", "550", "--json").stdout)
+    assert np.isclose(a["CT"][0], b["CT"][0], rtol=1e-9)
+    assert np.isclose(b["thrust_N"][0] / a["thrust_N"][0], (550 / 275) ** 2, rtol=1e-9)
+
+
+@pytest.mark.parametrize("collective", ["0:12", "12:0:1", "a:b:c", "0:12:0"])
+def test_rotor_performance_bad_collective_range_names_the_option(collective):
+    r = run("rotor-performance", "harrington-rotor-2", "--collective", collective)
+    assert r.exit_code == 2 and "--collective" in r.output and "Traceback" not in r.output

@@ -67,13 +67,34 @@ def rotor_performance(
     if as_json:
         typer.echo(json.dumps({c: np.asarray(table_data[c]).tolist() for c in columns}))
         return
-    table = Table(*columns[:8], title=f"{spec.name}: BEMT hover performance", title_justify="left")
-    for k in range(len(res["CT"])):
-        table.add_row(*[f"{table_data[c][k]:.5g}" for c in columns[:8]])
-    console.print(table)
+    console.print(_console_table(table_data, coaxial, f"{spec.name}: BEMT hover performance"))
     for path in (out, plot):
         if path is not None:
             console.print(f"saved {path}")
+
+
+def _console_table(data: dict, coaxial: bool, title: str) -> Table:
+    """The sweep as a table that fits 80 columns without hiding digits: angles to 0.001 deg,
+    coefficients to four significant figures, loads to 0.1 N, W, N m (the CSV and --json keep
+    eight significant figures)."""
+    from rich import box
+    n = len(data["CT"])
+    angle, coeff, ratio, dimensional = "{:.3f}".format, "{:.4g}".format, "{:.4f}".format, "{:.1f}".format
+    if coaxial:
+        share = np.divide(data["CT_lower"], data["CT"], out=np.full(n, np.nan), where=np.asarray(data["CT"]) != 0)
+        cols = [("θ₀ [°]", data["collective_deg"], angle), ("θ₀ lower [°]", data["collective_lower_deg"], angle),
+                ("C_T", data["CT"], coeff), ("C_P", data["CP"], coeff), ("FM", data["FM"], ratio),
+                ("FM_coax", data["FM_coax"], ratio), ("T_lower/T", share, ratio)]
+    else:
+        cols = [("θ₀ [°]", data["collective_deg"], angle), ("C_T", data["CT"], coeff), ("C_P", data["CP"], coeff),
+                ("FM", data["FM"], ratio), ("T [N]", data["thrust_N"], dimensional),
+                ("P [W]", data["power_W"], dimensional), ("Q [N m]", data["torque_Nm"], dimensional)]
+    table = Table(title=title, title_justify="left", box=box.SIMPLE_HEAD)
+    for header, _values, _fmt in cols:
+        table.add_column(header, justify="right", overflow="fold")
+    for k in range(n):
+        table.add_row(*[fmt(float(values[k])) for _h, values, fmt in cols])
+    return table
 
 
 def _plot(res, coaxial: bool, path: Path, title: str) -> None:

@@ -226,3 +226,21 @@ def test_rotor_performance_json_and_rpm_scaling():
 def test_rotor_performance_bad_collective_range_names_the_option(collective):
     r = run("rotor-performance", "harrington-rotor-2", "--collective", collective)
     assert r.exit_code == 2 and "--collective" in r.output and "Traceback" not in r.output
+
+
+def test_presets_table_shortens_descriptions_at_word_boundaries_and_info_shows_them_whole():
+    from rotorlab.cli.presets import shorten
+    from rotorlab.vehicles import load_preset, preset_names
+    text = " ".join(load_preset("coaxial-fixed-pitch").description.split())
+    short = shorten(text)
+    assert len(short) <= 100 and short.endswith(" …") and text.startswith(short[:-2])
+    assert text[len(short) - 2] == " "  # cut between words
+    assert shorten("short text") == "short text"
+    r = run("presets")
+    assert r.exit_code == 0
+    words = set(" ".join(load_preset(n).description for n in preset_names()).split())
+    cells = " ".join(line.split("│")[4] for line in r.stdout.splitlines() if line.count("│") == 5)
+    assert set(cells.split()) - {"…"} <= words  # the table shows whole words only
+    r = run("info", "coaxial-fixed-pitch")
+    assert r.exit_code == 0 and "2 bodies" in r.stdout
+    assert " ".join(text.split()[:12]) in " ".join(r.stdout.split())

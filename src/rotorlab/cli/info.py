@@ -15,6 +15,7 @@ def model_info(model) -> dict:
     spec = model.spec
     return {
         "name": model.name,
+        "description": " ".join(spec.description.split()),
         "spec_hash": model.spec_hash,
         "bodies": model.body_names,
         "degrees_of_freedom": model.nv,
@@ -38,8 +39,11 @@ def info(vehicle: str = typer.Argument(..., help="Preset name or YAML/TOML vehic
     if as_json:
         typer.echo(json.dumps(data, indent=2))
         return
-    console.print(f"[bold]{model.name}[/bold]  {len(model.body_names)} bodies, {model.nv} degrees of freedom, "
+    console.print(f"[bold]{model.name}[/bold]  {_count(len(model.body_names), 'body', 'bodies')}, "
+                  f"{_count(model.nv, 'degree', 'degrees')} of freedom, "
                   f"nx = {model.nx} (nq = {model.nq}, nv = {model.nv}, nz = {model.nz}), nu = {model.nu}, np = {model.np}")
+    if data["description"]:
+        console.print(data["description"], highlight=False)
     for title, rows, cols in (
         ("states", data["states"], ("name", "unit")),
         ("inputs", data["inputs"], ("name", "unit", "default", "description")),
@@ -51,3 +55,7 @@ def info(vehicle: str = typer.Argument(..., help="Preset name or YAML/TOML vehic
         for r in rows:
             table.add_row(*[str(r[c]) for c in cols])
         console.print(table)
+
+
+def _count(n: int, one: str, many: str) -> str:
+    return f"{n} {one if n == 1 else many}"

@@ -24,5 +24,13 @@ def presets(as_json: bool = typer.Option(False, "--json", help="Machine-readable
         return
     table = Table("preset", "bodies", "joints", "description")
     for r in rows:
-        table.add_row(r["name"], str(r["bodies"]), str(r["joints"]), r["description"][:90])
+        table.add_row(r["name"], str(r["bodies"]), str(r["joints"]), shorten(r["description"]))
     console.print(table)
+    console.print("full descriptions: rotorlab info NAME, or --json")
+
+
+def shorten(text: str, width: int = 100) -> str:
+    """``text`` cut at the last word boundary within ``width`` characters, marked with an ellipsis."""
+    if len(text) <= width:
+        return text
+    return text[:width - 1].rsplit(" ", 1)[0].rstrip(",;:(") + " …"

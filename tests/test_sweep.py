@@ -240,27 +240,23 @@ rotorlab.sweep(sys.argv[1], {"f": np.linspace(0.2, 1.2, 400), "A": [0.001, 0.002
 
 def test_ctrl_c_on_a_process_pool_sweep_keeps_the_finished_points_for_the_rerun(pendulum, tmp_path):
     """SIGINT to the whole process group, as Ctrl-C in a terminal: the sweep stops within seconds and
-    saves; the rerun computes exactly the points the file lacks."""
+    saves; the rerun computes exactly the points the file lacks. (Before the interrupt was deferred
+    to rotorlab's dispatch loop, 1 of 15 such interrupts on a loaded machine hung in the process
+    pool's shutdown.)"""
     import signal
     vehicle, out = tmp_path / "pendulum.yaml", tmp_path / "interrupted.nc"
     vehicle.write_text(yaml.safe_dump(SPEC))
     proc = subprocess.Popen([sys.executable, "-c", SWEEP_SCRIPT, str(vehicle), str(out)], start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    def finished_points():
-        # the checkpoint is written to a temporary file and renamed: reading it is safe
-        try:
-            with xr.open_dataset(out) as ds:
-                return int(ds.attrs["points_ok"])
-        except (OSError, ValueError, KeyError):
-            return 0
-
     try:
-        # interrupt once the pool is working (points saved), not while it forks its workers: a
-        # SIGINT during fork() lands in logging's at-fork hook, where Python ignores it
+        # interrupt once the pool is working: the first checkpoint is written (atomically, by rename)
+        # after the pool has returned points, so its workers are forked (a SIGINT during fork() lands
+        # in logging's at-fork hook, where Python ignores it). Only the file's existence is polled:
+        # opening it with netCDF/HDF5 while it is being replaced is not needed here.
         deadline = time.monotonic() + 120
-        while finished_points() == 0 and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.05)
+        while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
         assert proc.poll() is None, "the sweep finished before it could be interrupted"
         os.killpg(proc.pid, signal.SIGINT)
         _, err = proc.communicate(timeout=60)
@@ -338,3 +334,20 @@ def test_period_metric_needs_two_crossings():
         rotorlab.sweep.METRICS["period"].reduce(t, t, 1.0)
     assert math.isclose(rotorlab.sweep.METRICS["period"].reduce(t, np.sin(2 * np.pi * 4 * t), 1.0), 0.25,
                         rel_tol=1e-3)
+
+
+def test_a_first_ctrl_c_waits_for_the_dispatch_loop_and_a_second_interrupts_at_once():
+    import signal
+
+    from rotorlab.sweep import _deferred_interrupt
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        pytest.skip("SIGINT has a non-default handler in this test process")
+    with _deferred_interrupt() as check_interrupt:
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.05)                  # the handler has run: only a flag is set
+        with pytest.raises(KeyboardInterrupt):
+            check_interrupt()
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

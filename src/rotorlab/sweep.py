@@ -51,12 +51,15 @@ import json
 import math
 import os
 import pickle
+import signal
 import sys
+import threading
 import time
 import types
 import warnings
 from collections import deque
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -1000,7 +1003,8 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
                 # the first point in this process: the native code is compiled once (and cached on disk)
                 # before any worker starts; the bar starts after the default pool has forked its workers
                 take(_run_task(make_task([queue.popleft()])), bar)
-            _dispatch(runner, queue, chunk_size, make_task, take, bar)
+            with _deferred_interrupt() as check_interrupt:
+                _dispatch(runner, queue, chunk_size, make_task, take, bar, check_interrupt)
         complete = True
     finally:
         bar.stop()
@@ -1026,8 +1030,39 @@ def _check_picklable(scenario, metrics) -> None:
                             f"or executor='serial'") from None
 
 
-def _dispatch(runner: _Runner, queue: deque, chunk_size: int, make_task, take, bar) -> None:
-    """Keep about two tasks per worker in flight; record each finished chunk as it arrives."""
+@contextmanager
+def _deferred_interrupt() -> Iterator[Callable[[], None]]:
+    """Ctrl-C while tasks are in flight only sets a flag; the returned check raises the
+    KeyboardInterrupt between tasks, in rotorlab's code. Raised at an arbitrary point instead, it
+    can land inside concurrent.futures' queue and lock handling and leave its shutdown waiting
+    forever (measured: a hang in 1 of 15 interrupts on a loaded machine). A second Ctrl-C
+    interrupts at once. Off the main thread, or under a user's own SIGINT handler, nothing changes."""
+    if threading.current_thread() is not threading.main_thread() \
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield lambda: None
+        return
+    pressed = []
+
+    def on_sigint(signum, frame):
+        if pressed:
+            raise KeyboardInterrupt
+        pressed.append(time.monotonic())
+
+    def check() -> None:
+        if pressed:
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield check
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _dispatch(runner: _Runner, queue: deque, chunk_size: int, make_task, take, bar,
+              check_interrupt: Callable[[], None] = lambda: None) -> None:
+    """Keep about two tasks per worker in flight; record each finished chunk as it arrives;
+    ``check_interrupt`` runs between waits (at least every 0.2 s)."""
     inflight: dict[cf.Future, list[int]] = {}
 
     def submit_more():
@@ -1039,7 +1074,8 @@ def _dispatch(runner: _Runner, queue: deque, chunk_size: int, make_task, take, b
     bar.start()
     try:
         while inflight:
-            done, _ = cf.wait(list(inflight), timeout=1.0, return_when=cf.FIRST_COMPLETED)
+            check_interrupt()
+            done, _ = cf.wait(list(inflight), timeout=0.2, return_when=cf.FIRST_COMPLETED)
             for fut in done:
                 points = inflight.pop(fut)
                 try:
@@ -1054,6 +1090,7 @@ def _dispatch(runner: _Runner, queue: deque, chunk_size: int, make_task, take, b
                         runner.executor.shutdown(wait=False, cancel_futures=True)
                         runner.executor = _default_pool(runner.capacity)
                 take(records, bar)
+            check_interrupt()
             submit_more()
     finally:
         for fut in inflight:

@@ -7,7 +7,7 @@ For an eigenvalue :math:`\lambda = \sigma + i\omega_d` of A,
     t_{1/2} = \ln 2/(-\sigma)\ (\sigma < 0), \qquad t_{2} = \ln 2/\sigma\ (\sigma > 0)
 
 (for a complex pair the amplitude envelope is :math:`e^{\sigma t}`; ζ is −1 for a real unstable
-root and not defined for λ = 0).
+root and not defined for λ = 0, i.e. |λ| within the neutral tolerance).
 
 References
 ----------
@@ -118,13 +118,16 @@ class ModeTable:
         } for m in self.modes]
         return pd.DataFrame(rows)
 
-    def __str__(self) -> str:
-        head = (f"{'#':>3}  {'eigenvalue [1/s]':>24}  {'wn [rad/s]':>10}  {'f [Hz]':>8}  {'zeta':>7}  "
-                f"{'t_half/t_2 [s]':>14}  dominant states ({self.measure})")
-        lines = [head, "-" * len(head)]
+    columns = ("#", "eigenvalue [1/s]", "wn [rad/s]", "f [Hz]", "zeta", "t_half/t_2 [s]", "dominant states")
+
+    def formatted_rows(self) -> list[tuple[str, ...]]:
+        """One tuple of display strings per mode, in the order of :attr:`columns`. A neutral
+        mode's real part (|σ| within the tolerance of :func:`modes`) is shown as 0."""
+        rows = []
         for k, m in enumerate(self.modes):
             lam = m.eigenvalue
-            ev = f"{lam.real:.4g} ± {abs(lam.imag):.4g}j" if m.pair else f"{lam.real:.4g}"
+            re = "0" if m.stability == "neutral" else f"{lam.real:.4g}"
+            ev = f"{re} ± {abs(lam.imag):.4g}j" if m.pair else re
             if m.stability == "stable":
                 th = f"{m.time_to_half:.3g} (1/2)"
             elif m.stability == "unstable":
@@ -132,8 +135,17 @@ class ModeTable:
             else:
                 th = "-"
             zeta = "-" if math.isnan(m.damping_ratio) else f"{m.damping_ratio:.4f}"
-            lines.append(f"{k:>3}  {ev:>24}  {m.natural_frequency:>10.4g}  {m.frequency_hz:>8.4g}  {zeta:>7}  "
-                         f"{th:>14}  {m.dominant_text()}")
+            wn = "0" if m.stability == "neutral" and not m.pair else f"{m.natural_frequency:.4g}"
+            f_hz = "0" if m.stability == "neutral" and not m.pair else f"{m.frequency_hz:.4g}"
+            rows.append((str(k), ev, wn, f_hz, zeta, th, m.dominant_text()))
+        return rows
+
+    def __str__(self) -> str:
+        widths = (3, 24, 10, 8, 7, 14)
+        head = "  ".join(f"{c:>{w}}" for c, w in zip(self.columns, widths)) + f"  dominant states ({self.measure})"
+        lines = [head, "-" * len(head)]
+        for row in self.formatted_rows():
+            lines.append("  ".join(f"{c:>{w}}" for c, w in zip(row, widths)) + f"  {row[-1]}")
         return "\n".join(lines)
 
 
@@ -217,7 +229,7 @@ def modes(lin, *, n_dominant: int = 3, measure: str = "eigenvector", neutral_tol
 def _mode(lam: complex, pair: bool, neutral: float, dominant) -> Mode:
     sigma = lam.real
     wn = abs(lam)
-    zeta = -sigma / wn if wn > 0 else math.nan
+    zeta = -sigma / wn if wn > neutral else math.nan  # not defined for λ = 0 (within the tolerance)
     if abs(sigma) <= neutral:
         stability = "neutral"
     elif sigma < 0:

@@ -10,9 +10,9 @@ from rich.console import Console
 
 from ..errors import IntegrationError, RotorlabError
 
-__all__ = ["console", "err_console", "state", "handle_errors", "parse_assignments", "load_model"]
+__all__ = ["bold", "console", "err_console", "state", "handle_errors", "parse_assignments", "load_model"]
 
-console = Console()
+console = Console(markup=False)  # unit brackets such as "[rad/s]" are text, not style tags
 err_console = Console(stderr=True)
 state = {"debug": False}
 
@@ -40,6 +40,12 @@ def handle_errors(fn):
             err_console.print("[red]error:[/red] " + _escape(text), highlight=False)
             raise typer.Exit(EXIT_USAGE) from None
     return wrapper
+
+
+def bold(name: str, rest: str = ""):
+    """``name`` in bold followed by plain ``rest``, for the markup-free ``console``."""
+    from rich.text import Text
+    return Text.assemble((name, "bold"), rest)
 
 
 def _escape(text: str) -> str:

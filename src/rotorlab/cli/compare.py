@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from .common import console, err_console, handle_errors, load_model, parse_assignments, parse_float
@@ -52,5 +53,5 @@ def compare(
                       str(row["samples"]))
     console.print(table)
     if not result.success:
-        err_console.print(f"[red]error:[/red] {result.message}", highlight=False)
+        err_console.print(f"[red]error:[/red] {escape(result.message)}", highlight=False)
         raise typer.Exit(1)

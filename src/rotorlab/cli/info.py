@@ -7,7 +7,7 @@ import json
 import typer
 from rich.table import Table
 
-from .common import console, handle_errors, load_model
+from .common import bold, console, handle_errors, load_model
 
 
 def model_info(model) -> dict:
@@ -39,9 +39,9 @@ def info(vehicle: str = typer.Argument(..., help="Preset name or YAML/TOML vehic
     if as_json:
         typer.echo(json.dumps(data, indent=2))
         return
-    console.print(f"[bold]{model.name}[/bold]  {_count(len(model.body_names), 'body', 'bodies')}, "
+    console.print(bold(model.name, f"  {_count(len(model.body_names), 'body', 'bodies')}, "
                   f"{_count(model.nv, 'degree', 'degrees')} of freedom, "
-                  f"nx = {model.nx} (nq = {model.nq}, nv = {model.nv}, nz = {model.nz}), nu = {model.nu}, np = {model.np}")
+                  f"nx = {model.nx} (nq = {model.nq}, nv = {model.nv}, nz = {model.nz}), nu = {model.nu}, np = {model.np}"))
     if data["description"]:
         console.print(data["description"], highlight=False)
     for title, rows, cols in (

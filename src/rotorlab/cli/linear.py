@@ -14,7 +14,7 @@ import numpy as np
 import typer
 from rich.table import Table
 
-from .common import console, handle_errors, load_model
+from .common import bold, console, handle_errors, load_model
 
 
 def operating_point(model, at: Path | None):
@@ -57,8 +57,8 @@ def linearize_cmd(vehicle: str = typer.Argument(..., help="Preset name or vehicl
                                "inputs": list(lin.input_names), "outputs": list(lin.output_names),
                                "eigenvalues": _complex_list(lin.eigenvalues())}, indent=2))
         return
-    console.print(f"[bold]{model.name}[/bold] linearized at {how}: {lin.A.shape[0]} states, "
-                  f"{lin.B.shape[1]} inputs, {lin.C.shape[0]} outputs")
+    console.print(bold(model.name, f" linearized at {how}: {lin.A.shape[0]} states, "
+                                  f"{lin.B.shape[1]} inputs, {lin.C.shape[0]} outputs"))
     console.print("states: " + ", ".join(lin.state_names), highlight=False)
     console.print("eigenvalues [1/s]: " + ", ".join(f"{v:.4g}" for v in np.sort_complex(lin.eigenvalues())),
                   highlight=False)
@@ -74,8 +74,18 @@ def modes_cmd(vehicle: str = typer.Argument(..., help="Preset name or vehicle fi
     if as_json:
         typer.echo(table.to_dataframe().to_json(orient="records", default_handler=str))
         return
-    console.print(f"[bold]{model.name}[/bold] modes at {how}")
-    console.print(str(table), highlight=False)
+    from rich import box
+    view = Table(title=f"{model.name} modes at {how}", title_justify="left", box=box.SIMPLE_HEAD)
+    headers = {"eigenvalue [1/s]": "λ [1/s]", "wn [rad/s]": "ω_n [rad/s]", "zeta": "ζ", "t_half/t_2 [s]": "t½ | t₂ [s]",
+               "dominant states": f"dominant states ({table.measure})"}
+    shown = [k for k, c in enumerate(table.columns) if c != "f [Hz]"]
+    for k in shown:
+        last = k == len(table.columns) - 1
+        view.add_column(headers.get(table.columns[k], table.columns[k]), justify="left" if last else "right",
+                        no_wrap=not last, overflow="fold")
+    for row in table.formatted_rows():
+        view.add_row(*[row[k] for k in shown])
+    console.print(view, highlight=False)
 
 
 @handle_errors
@@ -100,7 +110,7 @@ def controllability_cmd(
                                "observable": bool(obsv.observable), "observability_rank": int(obsv.rank),
                                "unobservable_modes": hidden(obsv.unobservable_modes)}, indent=2))
         return
-    console.print(f"[bold]{model.name}[/bold] at {how}")
+    console.print(bold(model.name, f" at {how}"))
     console.print(ctrb.message, highlight=False)
     console.print(obsv.message, highlight=False)
 

@@ -6,6 +6,7 @@ import warnings
 from pathlib import Path
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from ..errors import RotorlabWarning
@@ -100,5 +101,5 @@ def simulate(
         table.add_row(name, f"{result[name][0]:.6g}", f"{result[name][-1]:.6g}", result.units.get(name, ""))
     console.print(table)
     if not result.success:
-        err_console.print(f"[red]error:[/red] {result.message}", highlight=False)
+        err_console.print(f"[red]error:[/red] {escape(result.message)}", highlight=False)
         raise typer.Exit(1)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from .common import console, err_console, handle_errors, load_model, parse_assignments, parse_float
@@ -20,7 +21,7 @@ def operating_point_from_file(model, path: Path):
     except (OSError, json.JSONDecodeError) as err:
         raise SpecError(f"cannot read operating point {path}: {err}") from None
     if data.get("spec_hash") and data["spec_hash"] != model.spec_hash:
-        err_console.print(f"[yellow]warning:[/yellow] {path} was made for another version of {model.name} "
+        err_console.print(f"[yellow]warning:[/yellow] {escape(str(path))} was made for another version of {escape(model.name)} "
                           f"(description hash {data['spec_hash']} vs {model.spec_hash})", highlight=False)
     x0 = model.make_state(base=np.array([data["x0"][n] for n in model.state_names])) \
         if isinstance(data.get("x0"), dict) else model.make_state(base=data["x0"])

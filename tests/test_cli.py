@@ -172,6 +172,19 @@ def test_bode_command_on_the_hovering_rotor_demo(tmp_path):
             "--csv", str(csv))
     assert r.exit_code == 0, r.output
     assert png.stat().st_size > 10_000 and csv.read_text().count("\n") > 100
+    assert "ω [rad/s]" in r.stdout and "|G| [dB]" in r.stdout and "phase [deg]" in r.stdout  # units are text
+
+
+def test_modes_table_shows_units_and_neutral_modes_as_zero():
+    """Hover of the single-rotor helicopter: position and heading are neutral (λ = 0 to round-off),
+    printed as 0 with no damping ratio."""
+    r = run("modes", "single-rotor-helicopter")
+    assert r.exit_code == 0, r.output
+    assert "ω_n [rad/s]" in r.stdout and "t½ | t₂ [s]" in r.stdout
+    assert max(len(line) for line in r.stdout.splitlines()) <= 80
+    rows = [line.split() for line in r.stdout.splitlines() if line.strip()[:1].isdigit()]
+    neutral = [row for row in rows if row[1:5] == ["0", "0", "-", "-"]]
+    assert len(neutral) == 4 and "e-1" not in r.stdout
 
 
 def test_linearize_refuses_a_point_that_is_not_an_equilibrium(tmp_path):

@@ -94,8 +94,9 @@ def simulate(
         from ..plots import plot_result
         plot_result(result, out=plot)
         console.print(f"saved {plot}")
-    table = Table("channel", "initial", "final", "unit", title=f"{model.name}: {result.time[-1]:.6g} s simulated "
-                  f"({result.metadata['method']}, {result.metadata['wall_time_s']:.3g} s wall)", title_justify="left")
+    console.print(f"{model.name}: {result.time[-1]:.6g} s simulated ({result.metadata['method']}, "
+                  f"{result.metadata['wall_time_s']:.3g} s wall)")
+    table = Table("channel", "initial", "final", "unit")
     from ..plots import default_channels
     for name in default_channels(result):
         table.add_row(name, f"{result[name][0]:.6g}", f"{result[name][-1]:.6g}", result.units.get(name, ""))

@@ -63,8 +63,9 @@ def trim(
     if as_json:
         typer.echo(json.dumps(op, indent=2))
     else:
-        table = Table("unknown", "value", title=f"{model.name}: trim {'ok' if result.success else 'FAILED'} "
-                      f"(max residual {result.residual_norm:.2e})", title_justify="left")
+        console.print(f"{model.name}: trim {'ok' if result.success else 'FAILED'} "
+                      f"(max residual {result.residual_norm:.2e})")
+        table = Table("unknown", "value")
         for name, value in result.values.items():
             table.add_row(name, f"{value:.6g}")
         console.print(table)

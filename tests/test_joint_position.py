@@ -77,6 +77,29 @@ def test_peak_amplitude_grows_with_d_as_the_thrust_moment(coaxial):
     assert peak[2] / peak[0] == pytest.approx(4.0, rel=0.05)
 
 
+def test_multiple_shooting_finds_the_orbit_where_one_segment_amplifies_round_off_too_much(coaxial):
+    """With the Drees inflow the hover oscillation grows as e^{0.255 t}: over the 100 s period at
+    0.01 Hz one shooting segment amplifies round-off ~1e11-fold and never meets the 1e-5
+    periodicity test. Segments with at most 1e3-fold growth each (4 here) find the orbit, and in
+    the linear range (a = 1e-4 rad) it equals the linear response. The preset itself (σ = 0.05 1/s)
+    stays single shooting at every frequency of the study."""
+    spec = coaxial.spec
+    drees = rotorlab.build_model(spec.model_copy(
+        update={"loads": [spec.loads[0].model_copy(update={"inflow_distribution": "drees"})]}))
+    multiple = JointPositionScenario.for_vehicle(coaxial.name)
+    single = JointPositionScenario.for_vehicle(coaxial.name, max_growth=math.inf)
+    r = multiple.response(drees, 0.01, {"d": 0.2})
+    assert r.success and r.segments == 4, r.message
+    assert r.ratio == pytest.approx(r.ratio_linear, rel=1e-6)
+    assert math.remainder(r.phase - r.phase_linear, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    assert r.time.size == 4 * multiple.steps and np.all(np.diff(r.time) > 0)
+    one = single.response(drees, 0.01, {"d": 0.2})
+    assert not one.success and one.segments == 1 and one.residual > 1e-3
+    assert multiple.response(coaxial, 0.01, {"d": 0.2}).segments == 1
+    with pytest.raises(SpecError, match="max_growth must be > 1"):
+        JointPositionScenario.for_vehicle(coaxial.name, max_growth=1.0).response(coaxial, 0.01, {"d": 0.2})
+
+
 def test_with_the_drees_inflow_gradient_the_resonance_moves_to_the_faster_hover_oscillation(coaxial):
     """inflow_distribution: drees raises the speed stability M_u (k_x grows from hover), so the hover
     oscillation, and with it the resonance of the driven tilt, moves from 0.067 Hz to ~0.20 Hz,

@@ -23,8 +23,14 @@ they do not feed back), solve r(y₀) = y(P; y₀) − y₀ = 0 by Newton steps
 each r evaluated by one nonlinear simulation over a period (compiled RK4). The Jacobian comes from
 the linearization at hover and only steers the iteration: the orbit is accepted when the nonlinear
 simulation itself returns to its start within ``rtol``. The initial guess is the linear particular
-solution (``guess='linear'``) or hover (``guess='hover'``); both reach the same orbit. The amplitude
-and phase are the first Fourier coefficient of the output over that whole period,
+solution (``guess='linear'``) or hover (``guess='hover'``); both reach the same orbit.
+
+When the hover's fastest mode grows more than ``max_growth``-fold over the period (e^{σP}), one
+segment amplifies round-off beyond the periodicity test, and the period is split into
+m = ⌈σP / ln max_growth⌉ segments (multiple shooting): the unknowns are y at every segment start,
+the residual y_k(end) − y_{k+1} at every joint (cyclic), the Jacobian block-bidiagonal in
+C_y e^{AP/m} C_y⁺. The amplitude and phase are the first Fourier coefficient of the output over
+that whole period,
 
 .. math:: c_1 = \frac{2}{N} \sum_{k=0}^{N-1} y(t_k)\, e^{-i\omega t_k}, \qquad
           G = i c_1 / a \quad (\text{output} = \operatorname{Im}(G a e^{i\omega t})),
@@ -237,11 +243,14 @@ class TiltResponse:
     ratio, ratio_linear : float
         amplitude / a (time domain, linear).
     residual : float
-        max_i |y_i(P) − y_i(0)| / (max_t |y_i − y_i,hover| + atol), the periodicity of the orbit.
+        max_i |y_i(P) − y_i(0)| / (max_t |y_i − y_i,hover| + atol), the periodicity of the orbit
+        (with segments: the largest mismatch at a segment joint, same scale).
     iterations : int
-        Simulations run (each one period long).
+        Shooting iterations (each simulates one period, in ``segments`` pieces).
     time, output : numpy.ndarray
         Samples of the last (periodic) run.
+    segments : int
+        Shooting segments per period (1: single shooting).
     """
 
     success: bool
@@ -257,6 +266,7 @@ class TiltResponse:
     iterations: int
     time: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
     output: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    segments: int = 1
 
 
 @dataclass(frozen=True)
@@ -289,7 +299,11 @@ class JointPositionScenario:
     rtol, atol : float
         Convergence of the shooting (relative periodicity residual; floor of the scale [SI]).
     max_iterations : int
-        Simulations allowed per point.
+        Shooting iterations allowed per point (each simulates one period).
+    max_growth : float
+        Largest growth of the hover's fastest unstable mode over one shooting segment: a period
+        with e^{σP} above it is split into ⌈σP / ln max_growth⌉ segments (multiple shooting), because
+        one segment amplifies round-off by e^{σP} (default 1e3; ``math.inf``: single shooting).
     guess : {'linear', 'hover'}
         Start of the shooting: the linear particular solution, or hover.
     parameters : mapping
@@ -310,6 +324,7 @@ class JointPositionScenario:
     rtol: float = 1e-5
     atol: float = 1e-12
     max_iterations: int = 6
+    max_growth: float = 1e3
     guess: str = "linear"
     parameters: Mapping[str, float] = field(default_factory=dict)
 
@@ -328,7 +343,7 @@ class JointPositionScenario:
         import json
         fields = {k: getattr(self, k) for k in ("amplitude", "angle", "rate_input", "accel_input", "output",
                                                  "position", "complement", "total", "steps", "max_dt", "rtol",
-                                                 "atol", "max_iterations", "guess")}
+                                                 "atol", "max_iterations", "max_growth", "guess")}
         fields.update(trim_inputs=list(self.trim_inputs), parameters=dict(self.parameters))
         return "joint-position " + json.dumps(fields, sort_keys=True)
 
@@ -354,6 +369,7 @@ class JointPositionScenario:
             raise SpecError(f"guess must be 'linear' or 'hover', got {self.guess!r}")
         if not (self.amplitude > 0 and self.steps >= 16 and self.max_dt > 0 and self.max_iterations >= 1):
             raise SpecError("joint-position scenario: amplitude > 0, steps >= 16, max_dt > 0, max_iterations >= 1")
+        _check_max_growth(self.max_growth)
 
     def parameters_for(self, model, values: Mapping[str, float]) -> dict[str, float]:
         """Fixed parameters, the grid's, and the complement of the joint position."""
@@ -377,67 +393,96 @@ class JointPositionScenario:
 
         if not frequency > 0:
             raise SpecError(f"frequency must be > 0 Hz, got {frequency!r}")
+        _check_max_growth(self.max_growth)
         p = self.parameters_for(model, dict(parameters or {}))
         hover = hover_point(model, self, p)
         lin, op = hover.lin, hover.op
         a, w = float(self.amplitude), 2 * math.pi * frequency
         period = 1.0 / frequency
         n = max(int(self.steps), int(math.ceil(period / self.max_dt)))
-        h = period / n
         names = list(hover.periodic)
         ny = len(names)
         C_y = np.asarray(lin.C)[:ny]
         X, Y = _particular(hover, w)
         k_out = lin.output_names.index(self.output)
         g_lin = complex(Y[k_out])
+        A = np.asarray(lin.A)
+
+        # multiple shooting: segments short enough that the hover's fastest-growing mode grows at
+        # most max_growth-fold over one (one segment, i.e. single shooting, in most cases)
+        sigma = float(np.max(np.real(np.linalg.eigvals(A)))) if A.size else 0.0
+        m = max(1, int(math.ceil(sigma * period / math.log(self.max_growth)))) if sigma > 0 else 1
+        n_seg = n                        # steps per segment: the one compiled RK4 chunk serves every segment
+        h = period / (m * n_seg)
+        t_start = np.arange(m) * (n_seg * h)
 
         # inputs: trim values, the driven angle's rate and acceleration tabulated at the RK4 stage times
-        tt = np.arange(2 * n + 1) * (h / 2)
+        tt = np.arange(2 * m * n_seg + 1) * (h / 2)
         u = dict(zip(model.input_names, op.u0.tolist()))
         u[self.rate_input] = Tabulated(tt, a * w * np.cos(w * tt), "linear")
         u[self.accel_input] = Tabulated(tt, -a * w * w * np.sin(w * tt), "linear")
 
         y_hover = np.asarray(lin.y0)[:ny]
-        y0 = y_hover + (a * np.imag(C_y @ X + hover.d_angle[:ny]) if self.guess == "linear" else 0.0)
-        jac = C_y @ scipy.linalg.expm(np.asarray(lin.A) * period) @ np.linalg.pinv(C_y) - np.eye(ny)
-        x_base = op.x0.copy()
-        x_base[model.state_names.index(self.angle)] = hover.angle0
+        if self.guess == "linear":        # the linear particular solution at each segment start
+            ys = y_hover + a * np.imag(np.outer(np.exp(1j * w * t_start), C_y @ X + hover.d_angle[:ny]))
+        else:
+            ys = np.tile(y_hover, (m, 1))
+        phi = C_y @ scipy.linalg.expm(A * (n_seg * h)) @ np.linalg.pinv(C_y)
+        jac = np.kron(np.eye(m), phi) - np.kron(np.roll(np.eye(m), 1, axis=1), np.eye(ny))
+        i_angle = model.state_names.index(self.angle)
         yaw = {f"{j}.yaw": 0.0 for j, _c, _q in model.free_joints}
-        residual, iterations, result, message = math.inf, 0, None, ""
-        y_prev = r_prev = None
+        residual, iterations, results, message = math.inf, 0, [], ""
+        z_prev = r_prev = None
         while iterations < self.max_iterations:
-            x0 = model.make_state({**dict(zip(names, y0.tolist())), **yaw}, base=x_base)
-            result = model.simulate(period, dt=h, x0=x0, inputs=u, p=p, method="rk4")
+            results, ends, trajs = [], [], []
+            for k in range(m):            # positions and heading restart from hover: they do not feed back
+                x_base = op.x0.copy()
+                x_base[i_angle] = hover.angle0 + a * math.sin(w * t_start[k])
+                x0 = model.make_state({**dict(zip(names, ys[k].tolist())), **yaw}, base=x_base)
+                res = model.simulate(n_seg * h, dt=h, x0=x0, inputs=u, p=p, method="rk4", t0=float(t_start[k]))
+                results.append(res)
+                if not res.success:
+                    message = res.message
+                    break
+                traj = _channels(model, res, names)
+                trajs.append(traj)
+                ends.append(traj[-1])
             iterations += 1
-            if not result.success:
-                message = result.message
+            if message:
                 break
-            traj = _channels(model, result, names)
-            r = traj[-1] - traj[0]
-            scale = np.max(np.abs(traj - y_hover), axis=0) + self.atol
-            residual = float(np.max(np.abs(r) / scale))
+            r = (np.array(ends) - np.roll(ys, -1, axis=0)).reshape(-1)
+            scale = np.max(np.abs(np.vstack(trajs) - y_hover), axis=0) + self.atol
+            residual = float(np.max(np.abs(r.reshape(m, ny)) / scale))
             if residual <= self.rtol:
                 break
+            z = ys.reshape(-1)
             if r_prev is not None:            # Broyden's update: the nonlinear flow's own secant
-                dy, dr = y0 - y_prev, r - r_prev
-                jac = jac + np.outer(dr - jac @ dy, dy) / float(dy @ dy)
-            y_prev, r_prev = y0, r
-            y0 = y0 - np.linalg.solve(jac, r)
-        ok = bool(result is not None and result.success and residual <= self.rtol)
+                dz, dr = z - z_prev, r - r_prev
+                jac = jac + np.outer(dr - jac @ dz, dz) / float(dz @ dz)
+            z_prev, r_prev = z, r
+            ys = (z - np.linalg.solve(jac, r)).reshape(m, ny)
+        ok = bool(not message and residual <= self.rtol)
+        segments = "" if m == 1 else f", {m} segments"
         if not message:
-            message = (f"periodic orbit after {iterations} runs, residual {residual:.1e}" if ok else
-                       f"no periodic orbit within {self.max_iterations} runs (residual {residual:.1e} > rtol "
-                       f"{self.rtol:g})")
-        if result is None or not result.success:
+            message = (f"periodic orbit after {iterations} runs{segments}, residual {residual:.1e}" if ok else
+                       f"no periodic orbit within {self.max_iterations} runs{segments} (residual {residual:.1e} > "
+                       f"rtol {self.rtol:g})")
+        if not results or not results[-1].success:
             nan = float("nan")
             return TiltResponse(False, message, frequency, nan, nan, abs(g_lin) * a, float(np.angle(g_lin)), nan,
-                                abs(g_lin), residual, iterations)
-        t = np.asarray(result.time, float)[:n]
-        out = _channels(model, result, [self.output])[:n, 0]
-        c1 = 2.0 / n * np.sum(out * np.exp(-1j * w * t))
+                                abs(g_lin), residual, iterations, segments=m)
+        t = np.concatenate([np.asarray(res.time, float)[:n_seg] for res in results])
+        out = np.concatenate([_channels(model, res, [self.output])[:n_seg, 0] for res in results])
+        c1 = 2.0 / t.size * np.sum(out * np.exp(-1j * w * t))
         g = 1j * c1 / a
         return TiltResponse(ok, message, frequency, float(abs(c1)), float(np.angle(g)), abs(g_lin) * a,
-                            float(np.angle(g_lin)), float(abs(g)), abs(g_lin), residual, iterations, t, out)
+                            float(np.angle(g_lin)), float(abs(g)), abs(g_lin), residual, iterations, t, out,
+                            segments=m)
+
+
+def _check_max_growth(value: float) -> None:
+    if not value > 1:
+        raise SpecError(f"joint-position scenario: max_growth must be > 1 (math.inf: single shooting), got {value!r}")
 
 
 def response_metrics(outcome: TiltResponse) -> dict[str, float]:

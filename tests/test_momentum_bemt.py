@@ -174,3 +174,48 @@ def test_bemt_in_climb_matches_momentum_theory():
         v_h = math.sqrt(ct[0] / (2 * k))
         lam_i = axial_induced_velocity(v_h, lam_c)
         assert np.mean(lam) - lam_c == pytest.approx(lam_i, rel=2e-4)
+
+
+def test_negative_thrust_annulus_takes_the_mirrored_momentum_root():
+    """A negative collective in hover reverses the induced flow: each lossless annulus satisfies
+    BET = momentum with the flow upward, (σa/2)(θr² − λr) = 4 λ|λ| r (momentum with the annulus'
+    own mass flow), and the rotor is the mirror image of the positive collective:
+    C_T(−θ, −λ_c) = −C_T(θ, λ_c), C_P(−θ, −λ_c) = C_P(θ, λ_c) for an untwisted symmetric section
+    (c_d1 = 0), in hover and in climb. No NaN."""
+    from rotorlab.aero.bemt import annulus_inflow
+    rotor = RotorSpec(blades=2, radius=3.81, root_cutout=0.2, chord=0.4548, tip_loss=False, root_loss=False)
+    sigma, a = rotor.blades * rotor.chord / (math.pi * rotor.radius), rotor.airfoil.lift_slope
+    for theta in np.radians([-6.0, -1.0]):     # (−1°: eq. 3.131 alone has a spurious positive-thrust root)
+        for r in (0.3, 0.6, 0.95):
+            lam = float(annulus_inflow(rotor, r, theta, 0.0, 1, False, False)[0])
+            assert lam < 0
+            assert 0.5 * sigma * a * (theta * r**2 - lam * r) == pytest.approx(4 * lam * abs(lam) * r, rel=1e-12)
+    # windmill state: a small pitch in a strong downwash (a lower rotor's root in the upper wake)
+    # has negative thrust with the flow still down through the annulus, eq. 3.131's own root
+    lam_c, theta, r = 0.08, math.radians(2.0), 0.3
+    lam = float(annulus_inflow(rotor, r, theta, lam_c, 1, False, False)[0])
+    assert 0 < lam < lam_c
+    assert 0.5 * sigma * a * (theta * r**2 - lam * r) == pytest.approx(4 * lam * (lam - lam_c) * r, rel=1e-12)
+    lossy = RotorSpec(blades=2, radius=3.81, root_cutout=0.2, chord=0.4548)
+    f = bemt_function(lossy, 50)
+    for lam_c in (0.0, 0.01):
+        up = [float(v) for v in f(math.radians(6), lam_c)[:2]]
+        down = [float(v) for v in f(math.radians(-6), -lam_c)[:2]]
+        assert np.all(np.isfinite(down))
+        assert down[0] == pytest.approx(-up[0], rel=1e-12) and down[1] == pytest.approx(up[1], rel=1e-12)
+
+
+def test_performance_sweep_through_zero_collective():
+    """The figure of merit uses |C_T| (a negative collective mirrors the rotor); a coaxial point
+    whose upper rotor makes no downwash is skipped with a warning that says why; rpm 0 is an error."""
+    from rotorlab.aero.performance import rotor_performance
+    from rotorlab.errors import RotorlabWarning
+    from rotorlab.spec.rotor_io import load_rotor_file
+    spec = load_rotor_file("harrington-rotor-2")
+    res = rotor_performance(spec, np.radians([-8.0, 0.0, 8.0]), coaxial=False, n_annuli=30)
+    assert res["CT"][0] == pytest.approx(-res["CT"][2], rel=1e-12) and res["FM"][0] == pytest.approx(res["FM"][2])
+    with pytest.warns(RotorlabWarning, match="no positive thrust, so there is no downwash"):
+        coax = rotor_performance(spec, np.radians([-8.0, 8.0]), coaxial=True, n_annuli=30)
+    assert np.degrees(coax["collective"]).tolist() == pytest.approx([8.0])
+    with pytest.raises(SpecError, match="rotor speed must be > 0 rpm, got 0"):
+        rotor_performance(spec, [0.1], rotor_speed_rpm=0.0)

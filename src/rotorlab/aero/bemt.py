@@ -37,7 +37,15 @@ def annuli(rotor: RotorSpec, n: int) -> tuple[np.ndarray, np.ndarray]:
 def annulus_inflow(rotor: RotorSpec, r: float, theta_0, lambda_c, iterations: int = 25,
                    tip_loss: bool = True, root_loss: bool = True):
     """Total inflow ratio λ(r) = λ_c + λ_i(r) and the Prandtl factor F of one annulus at r (axial
-    flight, eq. 3.131 of Leishman 2006 with F by fixed-point iteration), and F."""
+    flight, eq. 3.131 of Leishman 2006 with F by fixed-point iteration), and F.
+
+    Momentum with the annulus' own mass flow, dC_T = 4F|λ|(λ − λ_c) r dr, equals BET,
+    dC_T = (σa/2)(θr² − λr) dr. For flow down through the annulus (λ ≥ 0: hover and climb with
+    positive thrust, and the windmill state of a negative-thrust annulus in a strong downwash such
+    as a lower rotor's root) that is eq. 3.131, λ = √(b² + σaθr/8F) − b, b = σa/16F − λ_c/2. When
+    that root is negative or complex (e.g. a negative collective in hover, where eq. 3.131 alone
+    gives NaN, or a spurious positive thrust for small negative θ) the flow is up through the annulus
+    and λ = b' − √(b'² − σaθr/8F), b' = σa/16F + λ_c/2: the mirror image (θ, λ_c, λ) → −(θ, λ_c, λ)."""
     a = rotor.airfoil.lift_slope
     sigma = rotor.blades * rotor.chord_at(r) / (math.pi * rotor.radius)
     theta = theta_0 + rotor.twist_at(r) - rotor.airfoil.alpha_zero_lift
@@ -45,11 +53,16 @@ def annulus_inflow(rotor: RotorSpec, r: float, theta_0, lambda_c, iterations: in
     F = 1.0
     lam = None
     for _ in range(iterations if (tip_loss or use_root) else 1):
-        b = sigma * a / (16 * F) - lambda_c / 2
-        lam = ca.sqrt(b**2 + sigma * a * theta * r / (8 * F)) - b
+        load = sigma * a * theta * r / (8 * F)
+        b_down = sigma * a / (16 * F) - lambda_c / 2
+        # eq. 3.131's root is real and >= 0 iff load >= 0, or b < 0 with a real root
+        down = ca.logic_or(load >= 0, ca.logic_and(b_down < 0, b_down**2 + load >= 0))
+        s = ca.if_else(down, 1.0, -1.0)                  # direction of the flow through the annulus
+        b_s = sigma * a / (16 * F) - s * lambda_c / 2
+        lam = s * (ca.sqrt(ca.fmax(b_s**2 + s * load, 0.0)) - b_s)
         if not (tip_loss or use_root):
             break
-        phi = ca.fmax(lam / r, 1e-9)
+        phi = ca.fmax(ca.fabs(lam) / r, 1e-9)
         F = 1.0
         if tip_loss:
             F = F * (2 / math.pi) * ca.acos(ca.exp(-rotor.blades * (1 - r) / (2 * r * phi)))

@@ -3,7 +3,7 @@
 Coefficients use the disc area A = πR² and tip speed ΩR of the (upper) rotor; for a coaxial pair
 CT and CP are the totals on one disc area (as Harrington's data). Figures of merit:
 
-    FM (single-rotor definition) = C_T^{3/2} / (√2 C_P)
+    FM (single-rotor definition) = |C_T|^{3/2} / (√2 C_P)  (|C_T|: a negative collective mirrors the rotor)
     FM_coax = κ_int (C_Tu^{3/2} + C_Tl^{3/2}) / (√2 C_P),  κ_int = 1.2657
       (Leishman & Syal 2008: ideal power of the two rotors including their ideal interference)
 
@@ -39,7 +39,7 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
     use_coax = spec.coaxial is not None if coaxial is None else coaxial
     if use_coax and spec.coaxial is None:
         raise SpecError(f"{spec.name}: --coaxial needs a 'coaxial' section (lower rotor, spacing) in the rotor file")
-    rpm = rotor_speed_rpm or spec.rotor_speed_rpm
+    rpm = spec.rotor_speed_rpm if rotor_speed_rpm is None else rotor_speed_rpm
     if not rpm > 0:
         raise SpecError(f"rotor speed must be > 0 rpm, got {rpm!r}")
     omega = rpm * 2 * math.pi / 60
@@ -55,7 +55,7 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
             out["collective"].append(theta)
             out["CT"].append(ct)
             out["CP"].append(cp)
-            out["FM"].append(ct**1.5 / (math.sqrt(2) * cp) if ct > 0 else 0.0)
+            out["FM"].append(abs(ct) ** 1.5 / (math.sqrt(2) * cp))
     else:
         from scipy.optimize import brentq, minimize_scalar
         f = coaxial_function(rotor, spec.coaxial, n_annuli)
@@ -67,6 +67,11 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
             return cpu - cpl
 
         for theta in th:
+            if float(f(theta, theta, lam_c)[0]) <= 0:
+                warnings.warn(f"upper collective {math.degrees(theta):.2f} deg: the upper rotor makes no positive "
+                              f"thrust, so there is no downwash for the lower rotor to work in (the coaxial model "
+                              f"assumes one); point skipped", RotorlabWarning, stacklevel=2)
+                continue
             # the lower rotor's power has a minimum near zero lift; balance on the rising branch
             lo, hi = theta - math.radians(10), theta + math.radians(15)
             best = minimize_scalar(lambda tl, tu=theta: -imbalance(tl, tu), bounds=(lo, hi), method="bounded",
@@ -75,6 +80,11 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
                 warnings.warn(f"upper collective {math.degrees(theta):.2f} deg: the lower rotor cannot balance the "
                               f"upper torque (it needs less than its minimum power); point skipped", RotorlabWarning,
                               stacklevel=2)
+                continue
+            if imbalance(hi, theta) > 0:
+                warnings.warn(f"upper collective {math.degrees(theta):.2f} deg: the lower rotor cannot balance the "
+                              f"upper torque within {math.degrees(hi):.1f} deg of lower collective; point skipped",
+                              RotorlabWarning, stacklevel=2)
                 continue
             tl = brentq(imbalance, best.x, hi, args=(theta,), xtol=1e-12)
             ctu, cpu, ctl, cpl = (float(v) for v in f(theta, tl, lam_c))
@@ -87,7 +97,7 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
             out["CP_lower"].append(cpl)
             out["CT"].append(ct)
             out["CP"].append(cp)
-            out["FM"].append(ct**1.5 / (math.sqrt(2) * cp) if ct > 0 else 0.0)
+            out["FM"].append(abs(ct) ** 1.5 / (math.sqrt(2) * cp))
             ideal = (max(ctu, 0) ** 1.5 + max(ctl, 0) ** 1.5) / math.sqrt(2)
             out["FM_coax"].append(KAPPA_INT_TORQUE_BALANCED * ideal / cp)
     res = {k: np.array(v) for k, v in out.items()}

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import warnings
+
 import typer
 
-from .common import state
+from .common import one_line_warning, state
 from .compare import compare
 from .equations import equations
 from .info import info
@@ -24,6 +26,8 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
 @app.callback()
 def _main(debug: bool = typer.Option(False, "--debug", help="Show tracebacks on errors")) -> None:
     state["debug"] = debug
+    if not debug:
+        warnings.showwarning = one_line_warning
 
 
 app.command("presets")(presets)

@@ -42,6 +42,12 @@ def handle_errors(fn):
     return wrapper
 
 
+def one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """``warnings.showwarning`` for the command line: ``warning: <message>`` on stderr, no source
+    line (the full form with ``--debug``)."""
+    err_console.print("[yellow]warning:[/yellow] " + _escape(str(message)), highlight=False)
+
+
 def bold(name: str, rest: str = ""):
     """``name`` in bold followed by plain ``rest``, for the markup-free ``console``."""
     from rich.text import Text

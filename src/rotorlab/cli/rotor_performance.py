@@ -59,7 +59,7 @@ def rotor_performance(
         import pandas as pd
         out.parent.mkdir(parents=True, exist_ok=True)
         with out.open("w", encoding="utf-8") as fh:
-            fh.write(f"# rotorlab rotor-performance {spec.name} rpm={rpm or spec.rotor_speed_rpm} "
+            fh.write(f"# rotorlab rotor-performance {spec.name} rpm={spec.rotor_speed_rpm if rpm is None else rpm} "
                      f"coaxial={coaxial} annuli={annuli} density={spec.density}\n")
             pd.DataFrame({c: table_data[c] for c in columns}).to_csv(fh, index=False, float_format="%.8g")
     if plot is not None:

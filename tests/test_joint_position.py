@@ -145,3 +145,29 @@ def test_benchmark_quick_run_prints_its_table():
     from test_benchmarks_run import run_quick
     out = run_quick("joint_position.py")
     assert "results identical across executors: yes" in out and "paper:" in out
+
+
+def test_summary_leaves_out_failed_points_and_refuses_a_study_without_any():
+    """Peaks from the finished points only: a quadratic in d sampled with one failed point and one
+    position without any; a study with no finished point is an IntegrationError with its cause."""
+    import xarray as xr
+
+    from rotorlab.errors import IntegrationError
+    d, f = np.array([0.1, 0.2, 0.3, 0.4]), np.array([0.05, 0.1, 0.2])
+    shape = (1 + 10 * (d[:, None] - 0.25) ** 2) * np.array([0.5, 1.0, 0.7])
+    amp = shape.copy()
+    amp[1, 0] = np.nan               # one failed point at d = 0.2
+    amp[3, :] = np.nan               # d = 0.4: nothing finished
+    ds = xr.Dataset({"amplitude": (("d", "frequency"), amp), "amplitude_linear": (("d", "frequency"), shape),
+                     "error": (("d", "frequency"), np.where(np.isnan(amp), "no periodic orbit", ""))},
+                    coords={"d": d, "frequency": f}, attrs={"points_failed": 4})
+    s = summarize(ds)
+    np.testing.assert_allclose(s.peak_amplitude[:3], shape[:3, 1])
+    assert np.all(s.peak_frequency[:3] == 0.1) and np.isnan(s.peak_frequency[3]) and np.isnan(s.peak_amplitude[3])
+    assert s.optimal_position == pytest.approx(0.25)        # vertex of the parabola through d = 0.1-0.3
+    assert s.max_relative_difference == 0.0
+    none = ds.assign(amplitude=ds["amplitude"] * np.nan)
+    with pytest.raises(IntegrationError, match="no point of the study finished .*first error: no periodic orbit"):
+        summarize(none)
+    with pytest.raises(SpecError, match="frequencies must be finite and > 0 Hz, got 0"):
+        joint_position_study("coaxial-fixed-pitch", [0.2], [0.0, 0.1], "serial")

@@ -68,7 +68,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import SpecError
+from ..errors import IntegrationError, SpecError
 
 __all__ = [
     "VEHICLE_DEFAULTS", "JointPositionScenario", "TiltResponse", "HoverModeEstimate", "JointStudySummary",
@@ -526,6 +526,9 @@ def joint_position_study(vehicle="coaxial-fixed-pitch", positions: Sequence[floa
     frequencies = defaults.get("frequencies") if frequencies is None else frequencies
     if positions is None or frequencies is None:
         raise SpecError(f"{model.name}: give positions and frequencies (no defaults for this vehicle)")
+    bad = [f for f in frequencies if not (math.isfinite(float(f)) and float(f) > 0)]
+    if bad:
+        raise SpecError(f"frequencies must be finite and > 0 Hz, got {', '.join(f'{float(f):g}' for f in bad)}")
     grid = {scenario.position: [float(v) for v in positions], FREQUENCY_AXIS: [float(v) for v in frequencies]}
     ds = sweep(model, grid, scenario, response_metrics, executor, out=out, progress=progress, **sweep_options)
     ds.attrs["amplitude_rad"] = float(scenario.amplitude)
@@ -569,25 +572,35 @@ class JointStudySummary:
 
 
 def summarize(ds, position: str | None = None) -> JointStudySummary:
-    """Peak per position, resonance band and optimal position of a :func:`joint_position_study` Dataset."""
+    """Peak per position, resonance band and optimal position of a :func:`joint_position_study` Dataset.
+
+    Failed points (NaN amplitude) are left out; a position without any finished point has NaN
+    peaks and no say in the optimum. A study without any finished point raises
+    :class:`~rotorlab.errors.IntegrationError` with the first point's error."""
+    if "amplitude" not in ds or not np.isfinite(ds["amplitude"].values).any():
+        errors = [str(e) for e in np.ravel(ds["error"].values) if str(e)] if "error" in ds else []
+        raise IntegrationError(f"no point of the study finished ({ds.attrs.get('points_failed', '?')} failed)"
+                               + (f"; first error: {errors[0]}" if errors else ""))
     position = position or next(n for n in ds["amplitude"].dims if n != FREQUENCY_AXIS)
     amp = ds["amplitude"].transpose(position, FREQUENCY_AXIS).values
     lin = ds["amplitude_linear"].transpose(position, FREQUENCY_AXIS).values
     pos = np.asarray(ds[position].values, float)
     freq = np.asarray(ds[FREQUENCY_AXIS].values, float)
-    k = np.nanargmax(amp, axis=1)
-    peak = amp[np.arange(pos.size), k]
+    finished = np.isfinite(amp).any(axis=1)
+    k = np.where(finished, np.nanargmax(np.where(np.isfinite(amp), amp, -np.inf), axis=1), 0)
+    peak = np.where(finished, amp[np.arange(pos.size), k], np.nan)
     inband = amp >= peak[:, None] / math.sqrt(2)
     cols = np.flatnonzero(inband.any(axis=0))
     j = int(np.nanargmin(peak))
     best = float(pos[j])
-    if 0 < j < pos.size - 1:
+    if 0 < j < pos.size - 1 and np.all(np.isfinite(peak[j - 1:j + 2])):
         xs, ys = pos[j - 1:j + 2], peak[j - 1:j + 2]
         c2, c1, _c0 = np.polyfit(xs, ys, 2)
         if c2 > 0:
             best = float(np.clip(-c1 / (2 * c2), xs[0], xs[-1]))
     rel = float(np.nanmax(np.abs(amp - lin) / lin))
-    return JointStudySummary(pos, freq[k], peak, (float(freq[cols[0]]), float(freq[cols[-1]])), best, rel)
+    return JointStudySummary(pos, np.where(finished, freq[k], np.nan), peak,
+                             (float(freq[cols[0]]), float(freq[cols[-1]])), best, rel)
 
 
 def optimal_position_linear(model, frequencies, positions, scenario: JointPositionScenario | None = None):

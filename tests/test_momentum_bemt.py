@@ -219,3 +219,8 @@ def test_performance_sweep_through_zero_collective():
     assert np.degrees(coax["collective"]).tolist() == pytest.approx([8.0])
     with pytest.raises(SpecError, match="rotor speed must be > 0 rpm, got 0"):
         rotor_performance(spec, [0.1], rotor_speed_rpm=0.0)
+    # a drag-free rotor at zero collective: no thrust, no power, FM reported as 0 (not 0/0)
+    airfoil = spec.rotor.airfoil.model_copy(update={"cd0": 0.0, "cd2": 0.0})
+    ideal = spec.model_copy(update={"rotor": spec.rotor.model_copy(update={"airfoil": airfoil})})
+    res = rotor_performance(ideal, np.radians([0.0, 5.0]), coaxial=False, n_annuli=20)
+    assert res["CP"][0] == 0.0 and res["FM"][0] == 0.0 and 0.8 < res["FM"][1] < 1.0

@@ -55,7 +55,7 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
             out["collective"].append(theta)
             out["CT"].append(ct)
             out["CP"].append(cp)
-            out["FM"].append(abs(ct) ** 1.5 / (math.sqrt(2) * cp))
+            out["FM"].append(abs(ct) ** 1.5 / (math.sqrt(2) * cp) if ct != 0 else 0.0)
     else:
         from scipy.optimize import brentq, minimize_scalar
         f = coaxial_function(rotor, spec.coaxial, n_annuli)
@@ -97,7 +97,7 @@ def rotor_performance(spec: RotorPerformanceSpec, collectives, *, coaxial: bool 
             out["CP_lower"].append(cpl)
             out["CT"].append(ct)
             out["CP"].append(cp)
-            out["FM"].append(abs(ct) ** 1.5 / (math.sqrt(2) * cp))
+            out["FM"].append(abs(ct) ** 1.5 / (math.sqrt(2) * cp) if ct != 0 else 0.0)
             ideal = (max(ctu, 0) ** 1.5 + max(ctl, 0) ** 1.5) / math.sqrt(2)
             out["FM_coax"].append(KAPPA_INT_TORQUE_BALANCED * ideal / cp)
     res = {k: np.array(v) for k, v in out.items()}

@@ -1041,12 +1041,12 @@ def _deferred_interrupt() -> Iterator[Callable[[], None]]:
             or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         yield lambda: None
         return
-    pressed = []
+    pressed: list[bool] = []
 
     def on_sigint(signum, frame):
         if pressed:
             raise KeyboardInterrupt
-        pressed.append(time.monotonic())
+        pressed.append(True)
 
     def check() -> None:
         if pressed:

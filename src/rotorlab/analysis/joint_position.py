@@ -412,12 +412,11 @@ class JointPositionScenario:
         # most max_growth-fold over one (one segment, i.e. single shooting, in most cases)
         sigma = float(np.max(np.real(np.linalg.eigvals(A)))) if A.size else 0.0
         m = max(1, int(math.ceil(sigma * period / math.log(self.max_growth)))) if sigma > 0 else 1
-        n_seg = n                        # steps per segment: the one compiled RK4 chunk serves every segment
-        h = period / (m * n_seg)
-        t_start = np.arange(m) * (n_seg * h)
+        h = period / (m * n)             # n steps per segment: the one compiled RK4 chunk serves every segment
+        t_start = np.arange(m) * (period / m)
 
         # inputs: trim values, the driven angle's rate and acceleration tabulated at the RK4 stage times
-        tt = np.arange(2 * m * n_seg + 1) * (h / 2)
+        tt = np.arange(2 * m * n + 1) * (h / 2)
         u = dict(zip(model.input_names, op.u0.tolist()))
         u[self.rate_input] = Tabulated(tt, a * w * np.cos(w * tt), "linear")
         u[self.accel_input] = Tabulated(tt, -a * w * w * np.sin(w * tt), "linear")
@@ -427,7 +426,7 @@ class JointPositionScenario:
             ys = y_hover + a * np.imag(np.outer(np.exp(1j * w * t_start), C_y @ X + hover.d_angle[:ny]))
         else:
             ys = np.tile(y_hover, (m, 1))
-        phi = C_y @ scipy.linalg.expm(A * (n_seg * h)) @ np.linalg.pinv(C_y)
+        phi = C_y @ scipy.linalg.expm(A * (period / m)) @ np.linalg.pinv(C_y)
         jac = np.kron(np.eye(m), phi) - np.kron(np.roll(np.eye(m), 1, axis=1), np.eye(ny))
         i_angle = model.state_names.index(self.angle)
         yaw = {f"{j}.yaw": 0.0 for j, _c, _q in model.free_joints}
@@ -439,19 +438,19 @@ class JointPositionScenario:
                 x_base = op.x0.copy()
                 x_base[i_angle] = hover.angle0 + a * math.sin(w * t_start[k])
                 x0 = model.make_state({**dict(zip(names, ys[k].tolist())), **yaw}, base=x_base)
-                res = model.simulate(n_seg * h, dt=h, x0=x0, inputs=u, p=p, method="rk4", t0=float(t_start[k]))
+                res = model.simulate(period / m, dt=h, x0=x0, inputs=u, p=p, method="rk4", t0=float(t_start[k]))
                 results.append(res)
                 if not res.success:
                     message = res.message
                     break
-                traj = _channels(model, res, names)
+                traj = _channels(model, res, [*names, self.output])     # periodic coordinates, then the output
                 trajs.append(traj)
-                ends.append(traj[-1])
+                ends.append(traj[-1, :ny])
             iterations += 1
             if message:
                 break
             r = (np.array(ends) - np.roll(ys, -1, axis=0)).reshape(-1)
-            scale = np.max(np.abs(np.vstack(trajs) - y_hover), axis=0) + self.atol
+            scale = np.max(np.abs(np.vstack(trajs)[:, :ny] - y_hover), axis=0) + self.atol
             residual = float(np.max(np.abs(r.reshape(m, ny)) / scale))
             if residual <= self.rtol:
                 break
@@ -471,8 +470,8 @@ class JointPositionScenario:
             nan = float("nan")
             return TiltResponse(False, message, frequency, nan, nan, abs(g_lin) * a, float(np.angle(g_lin)), nan,
                                 abs(g_lin), residual, iterations, segments=m)
-        t = np.concatenate([np.asarray(res.time, float)[:n_seg] for res in results])
-        out = np.concatenate([_channels(model, res, [self.output])[:n_seg, 0] for res in results])
+        t = np.concatenate([np.asarray(res.time, float)[:n] for res in results])
+        out = np.concatenate([traj[:n, ny] for traj in trajs])
         c1 = 2.0 / t.size * np.sum(out * np.exp(-1j * w * t))
         g = 1j * c1 / a
         return TiltResponse(ok, message, frequency, float(abs(c1)), float(np.angle(g)), abs(g_lin) * a,

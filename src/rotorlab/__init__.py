@@ -40,11 +40,12 @@ _LAZY = {"Model": ".model", "build_model": ".model", "VehicleSpec": ".spec", "lo
          "load_preset": ".vehicles", "preset_names": ".vehicles", "load_vehicle_spec": ".vehicles"}
 
 
-def load(preset_or_path: Union[str, Path, VehicleSpec]) -> Model:
-    """Build the model of a preset name, a vehicle file, or a :class:`VehicleSpec`."""
+def load(preset_or_path: Union[str, Path, VehicleSpec], *, formulation: str | None = None) -> Model:
+    """Build the model of a preset name, a vehicle file, or a :class:`VehicleSpec` (``formulation``:
+    'tree' or 'lagrange', default the description's; docs/formulations.md)."""
     from .model import build_model
     from .vehicles import load_vehicle_spec
-    return build_model(load_vehicle_spec(preset_or_path))
+    return build_model(load_vehicle_spec(preset_or_path), formulation=formulation)
 
 
 def __getattr__(name):

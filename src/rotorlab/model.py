@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import DimensionError, SpecError
+from .errors import DimensionError, SpecError, UnsupportedJointError
 from .load_types import load_functions, needs_environment
 from .mbd.build import build_functions
 from .mbd.rotations import euler_to_quaternion_values
@@ -57,6 +57,7 @@ class Model:
         self.output_units: list[str] = info["output_units"]
         self._free_joints = info["free_joints"]
         self._aux = info["aux_states"]
+        self.formulation: str = info.get("formulation", "tree")
         self.nq = len(self._q_coords)
         self.nv = len(self._v_coords)
         self.nz = len(self._aux)
@@ -152,7 +153,14 @@ class Model:
 
     def make_state(self, values: Mapping[str, float] | None = None, base: ArrayLike | None = None) -> np.ndarray:
         """A state vector from named values. Free joints accept ``<joint>.roll``, ``.pitch``,
-        ``.yaw`` [rad] (3-2-1 Euler angles) in place of the quaternion."""
+        ``.yaw`` [rad] (3-2-1 Euler angles) in place of the quaternion.
+
+        Formulation 'lagrange': without ``base``, the values may also name the joint coordinates of
+        the tree formulation (``shoulder.angle_x``); the bodies are placed by them and the state is
+        projected onto the constraints (:class:`rotorlab.mbd.lagrange.MaximalState`)."""
+        if base is None and self.formulation == "lagrange":
+            p = self.workspace.p if hasattr(self, "workspace") else self.default_parameters()
+            return self._graph.info["maximal_state"].state(values, p, self.default_input())
         if base is None:
             x = np.zeros(self.nx)
             for sl in self._quat_slices:
@@ -245,15 +253,25 @@ class Model:
         """ẋ = [q̇; v̇] with v̇ the solution of m^S v̇ = f^S."""
         return np.asarray(self.functions["xdot"](*self._args(t, x, u, p))).reshape(-1)
 
+    def require_tree(self, what: str) -> None:
+        """UnsupportedJointError when this model is not in the tree formulation (``what`` needs it)."""
+        if self.formulation != "tree":
+            raise UnsupportedJointError(
+                f"{what} needs the minimal coordinates of formulation 'tree'; {self.name} is built with formulation "
+                f"{self.formulation!r} (a DAE in maximal coordinates, for simulation): build it with "
+                f"formulation='tree' (a closed kinematic loop has no tree form)")
+
     def velocity_transformation(self, t: float, x: ArrayLike, u=None, p=None) -> tuple[np.ndarray, np.ndarray]:
         """(H_S, H_S̄) of H = H_S S + H_S̄, H the body velocities in body axes (seed 000, eq. 6).
 
         Rows are grouped per body in ``body_names`` order, [V'(3); Ω'(3)] each."""
+        self.require_tree("velocity_transformation")
         H_S, H_Sbar = self.functions["velocity_transformation"](*self._args(t, x, u, p))
         return np.asarray(H_S), np.asarray(H_Sbar).reshape(-1)
 
     def reduced_equations(self, t: float, x: ArrayLike, u=None, p=None) -> tuple[np.ndarray, np.ndarray]:
         """(m^S, f^S) with m^S = H_Sᵀ m^H H_S, f^S = H_Sᵀ(f^H − m^H(Ḣ_S S + Ḣ_S̄)) (eqs. 8-9)."""
+        self.require_tree("reduced_equations")
         m_S, f_S = self.functions["reduced"](*self._args(t, x, u, p))
         return np.asarray(m_S), np.asarray(f_S).reshape(-1)
 
@@ -264,6 +282,7 @@ class Model:
 
     def velocity_transformation_rates(self, t: float, x: ArrayLike, u=None, p=None) -> np.ndarray:
         """Ḣ_S S + Ḣ_S̄, exact (a directional derivative of the graph)."""
+        self.require_tree("velocity_transformation_rates")
         return np.asarray(self.functions["hdot"](*self._args(t, x, u, p))).reshape(-1)
 
     def applied_wrenches(self, t: float, x: ArrayLike, u=None, p=None) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -280,6 +299,14 @@ class Model:
         """Derived channels (Euler angles of free bodies, energies, momenta) by name."""
         y = np.asarray(self.functions["outputs"](*self._args(t, x, u, p))).reshape(-1)
         return dict(zip(self.output_names, y.tolist()))
+
+    def constraint_residuals(self, t: float, x: ArrayLike, u=None, p=None) -> tuple[np.ndarray, np.ndarray]:
+        """Formulation 'lagrange': (C, Ċ), the joint constraints and their rates at a state (all rows,
+        redundant ones included; see docs/formulations.md). Empty arrays for the tree formulation."""
+        if self.formulation == "tree":
+            return np.zeros(0), np.zeros(0)
+        C, _Cq, _J, Cd = self.functions["constraints"](*self._args(t, x, u, p))
+        return np.asarray(C).reshape(-1), np.asarray(Cd).reshape(-1)
 
     def normalize_state(self, x: np.ndarray) -> np.ndarray:
         """Project the quaternions of x (shape (..., nx)) back onto the unit sphere."""
@@ -386,9 +413,12 @@ _GRAPHS: OrderedDict[str, _Graph] = OrderedDict()
 _MAX_GRAPHS = 16                 # descriptions whose graphs stay in memory (least recently used dropped)
 
 
-def build_model(spec: VehicleSpec) -> Model:
+def build_model(spec: VehicleSpec, *, formulation: str | None = None) -> Model:
     """A new Model of ``spec`` with its own workspace; the graph (and its compiled code) is built once
-    per description and reused from a bounded in-process cache keyed by the description's hash."""
+    per description and reused from a bounded in-process cache keyed by the description's hash.
+
+    ``formulation`` ('tree' or 'lagrange', default: the description's ``formulation``) selects the
+    equations of motion (docs/formulations.md)."""
     if not isinstance(spec, VehicleSpec):
         from pathlib import Path
         if isinstance(spec, (str, Path)):
@@ -397,6 +427,19 @@ def build_model(spec: VehicleSpec) -> Model:
         else:
             raise SpecError(f"build_model: expected a VehicleSpec, a preset name or a vehicle file, got "
                             f"{type(spec).__name__}")
+    if formulation is not None and formulation != spec.formulation:
+        from .spec.vehicle import FORMULATIONS
+        if formulation not in FORMULATIONS:
+            raise SpecError(f"formulation must be one of {', '.join(FORMULATIONS)}, got {formulation!r}")
+        from pydantic import ValidationError
+        data = spec.model_dump(mode="json", by_alias=True, serialize_as_any=True)
+        try:
+            spec = VehicleSpec.model_validate({**data, "formulation": formulation})
+        except ValidationError as err:
+            first = err.errors()[0]
+            loc = ".".join(str(x) for x in first["loc"])
+            msg = first["msg"].removeprefix("Value error, ")
+            raise SpecError(f"formulation={formulation!r}: {loc + ': ' if loc else ''}{msg}") from None
     key = spec.spec_hash()
     graph = _GRAPHS.get(key)
     if graph is None:

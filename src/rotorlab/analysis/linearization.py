@@ -560,6 +560,8 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
     .. [1] Drake, ``systems::Linearize`` (equilibrium tolerance), ``FirstOrderTaylorApproximation``.
     .. [2] J. Solà et al., "A micro Lie theory for state estimation in robotics" (2018), sec. IV, eq. 144.
     """
+    if hasattr(model, "require_tree"):
+        model.require_tree("linearize")
     if hasattr(x0, "operating_point") and not isinstance(x0, np.ndarray):    # a TrimResult
         x0 = x0.operating_point
     if hasattr(x0, "x0") and hasattr(x0, "u0"):        # an OperatingPoint

@@ -709,6 +709,8 @@ def trim(model, target: TrimTarget | Mapping | None = None, *, free_inputs: Sequ
     >>> res.values["base.pitch"] < 0                                         # nose down   # doctest: +SKIP
     True
     """
+    if hasattr(model, "require_tree"):
+        model.require_tree("trim")
     if not tol > 0:
         raise ValueError(f"tol must be positive, got {tol!r}")
     if int(max_iterations) < 1:

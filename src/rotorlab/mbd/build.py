@@ -15,15 +15,42 @@ from .tree import build_tree
 __all__ = ["build_functions"]
 
 
+def energy_and_momentum_outputs(tree, H: ca.SX, m_H: ca.SX, g) -> list[tuple[str, str, ca.SX]]:
+    """(name, unit, expression) of the energies and the world-frame momenta of the bodies of ``tree``:
+    T = ½ Hᵀ m^H H, V = gravity + strain + joint springs, linear and angular momentum (about the origin)."""
+    kinetic = 0.5 * ca.dot(H, m_H @ H)
+    potential = tree.spring_energy
+    lin_mom = ca.SX.zeros(3)
+    ang_mom = ca.SX.zeros(3)
+    for name in tree.body_order:
+        b = tree.bodies[name]
+        potential = potential + b.potential_energy(g)        # gravity (+ strain energy of a flexible body)
+        lin_b, ang_b = b.momentum_W()
+        lin_mom = lin_mom + lin_b
+        ang_mom = ang_mom + ang_b
+    out = [("energy.kinetic", "J", kinetic), ("energy.potential", "J", potential),
+           ("energy.total", "J", kinetic + potential)]
+    out += [(f"momentum.linear_{ax}", "kg m/s", lin_mom[k]) for k, ax in enumerate("xyz")]
+    out += [(f"momentum.angular_{ax}", "kg m^2/s", ang_mom[k]) for k, ax in enumerate("xyz")]
+    return out
+
+
 def build_functions(spec: VehicleSpec, *, environment: Any = None,
                     load_functions: Mapping[str, Callable] | None = None) -> tuple[dict[str, ca.Function], dict]:
     """All model functions of (t, x, u, p), plus layout information.
 
     ``environment`` and ``load_functions`` as :func:`~rotorlab.mbd.equations.velocity_transformation_equations`.
 
+    ``spec.formulation`` 'lagrange' builds the Lagrange-multiplier formulation instead
+    (:mod:`rotorlab.mbd.lagrange`: maximal coordinates; no ``velocity_transformation``, ``reduced``,
+    ``hdot``; ``constraints`` and ``multipliers`` added).
+
     Functions: ``xdot``, ``velocity_transformation`` (H_S, H_S̄), ``reduced`` (m^S, f^S),
     ``unconstrained`` (m^H, f^H), ``hdot`` (Ḣ_S S + Ḣ_S̄), ``H`` (body velocities), ``outputs``.
     """
+    if spec.formulation == "lagrange":
+        from .lagrange import build_lagrange_functions
+        return build_lagrange_functions(spec, environment=environment, load_functions=load_functions)
     tree = build_tree(spec)
     eq = velocity_transformation_equations(tree, environment, load_functions)
     t, q, v, u, p = tree.t, tree.q, tree.v, tree.u, tree.p
@@ -42,29 +69,10 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
             out_names.append(f"{joint}.{n}")
             out_units.append("rad")
             out_exprs.append(eul[k])
-    kinetic = 0.5 * ca.dot(eq.H, eq.m_H @ eq.H)
-    potential = tree.spring_energy
-    lin_mom = ca.SX.zeros(3)
-    ang_mom = ca.SX.zeros(3)
-    for name in tree.body_order:
-        b = tree.bodies[name]
-        potential = potential + b.potential_energy(g)        # gravity (+ strain energy of a flexible body)
-        lin_b, ang_b = b.momentum_W()
-        lin_mom = lin_mom + lin_b
-        ang_mom = ang_mom + ang_b
-    for n, unit, e in (("energy.kinetic", "J", kinetic), ("energy.potential", "J", potential),
-                       ("energy.total", "J", kinetic + potential)):
+    for n, unit, e in energy_and_momentum_outputs(tree, eq.H, eq.m_H, g):
         out_names.append(n)
         out_units.append(unit)
         out_exprs.append(e)
-    for k, ax in enumerate("xyz"):
-        out_names.append(f"momentum.linear_{ax}")
-        out_units.append("kg m/s")
-        out_exprs.append(lin_mom[k])
-    for k, ax in enumerate("xyz"):
-        out_names.append(f"momentum.angular_{ax}")
-        out_units.append("kg m^2/s")
-        out_exprs.append(ang_mom[k])
     units = {d.name: d.unit for d in spec.derived}
     for name, value in tree.derived.items():
         out_names.append(name)

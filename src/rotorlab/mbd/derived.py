@@ -19,6 +19,7 @@ def derived_signals(tree: KinematicTree, ctx: LoadContext) -> dict[str, ca.SX]:
     """Values of the vehicle's derived signals (lag states are declared on ``ctx``)."""
     states = {c.name: tree.q[i] for i, c in enumerate(tree.q_coords)}
     states.update({c.name: tree.v[i] for i, c in enumerate(tree.v_coords)})
+    states.update(getattr(tree, "joint_states", {}))     # joint coordinates of the Lagrange formulation
     values: dict[str, ca.SX] = {}
     for i, d in enumerate(tree.spec.derived):
         y = tree.scalar(d.offset)

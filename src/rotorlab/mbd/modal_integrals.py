@@ -35,8 +35,26 @@ def plane_modes(beam: BeamSpec, plane: str, name: str = "") -> BeamModes | None:
         raise BuildError(f"body {name!r}: bending along {plane}: {err}") from None
 
 
+_INTEGRALS: dict[str, ModalIntegrals] = {}
+_MAX_CACHED = 64
+
+
 def modal_integrals(beam: BeamSpec, name: str = "") -> ModalIntegrals:
-    """Shabana's inertia invariants, K_ff and D_ff of a beam body (numbers, SI)."""
+    """Shabana's inertia invariants, K_ff and D_ff of a beam body (numbers, SI).
+
+    Computed once per beam description (identical arms or blades, and both formulations of a
+    vehicle, share one immutable result); ``name`` only labels error messages."""
+    key = beam.model_dump_json()
+    hit = _INTEGRALS.get(key)
+    if hit is None:
+        hit = _modal_integrals(beam, name)
+        if len(_INTEGRALS) >= _MAX_CACHED:
+            _INTEGRALS.pop(next(iter(_INTEGRALS)))
+        _INTEGRALS[key] = hit
+    return hit
+
+
+def _modal_integrals(beam: BeamSpec, name: str = "") -> ModalIntegrals:
     L, mu = beam.length, beam.mass_per_length
     planes = [(p, plane_modes(beam, p, name)) for p in ("z", "y")]
     planes = [(p, m) for p, m in planes if m is not None]

@@ -341,6 +341,8 @@ def reduced_equations_sympy(model, *, symbolic_loads: bool = True, simplify: boo
         Symbols: ``t``, the state names (``base.vx``, ``C.tilt_pitch``, ...), the input names (with
         the symbolic wrenches), the parameter names.
     """
+    if hasattr(model, "require_tree"):
+        model.require_tree("the symbolic reduced equations")
     from ..model import build_model
 
     if simplify and not symbolic_loads and model.spec.loads:

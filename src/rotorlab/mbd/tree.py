@@ -26,7 +26,7 @@ from .loads import BodyKinematics, BodyWrench
 from .modal_integrals import modal_integrals
 from .rotations import quat_rate, quat_to_rotation
 
-__all__ = ["Coordinate", "Signal", "KinematicTree", "build_tree"]
+__all__ = ["Coordinate", "Signal", "KinematicTree", "build_tree", "body_kinematics", "signal_expressions"]
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,7 @@ def _unit(kind: str, rate: bool) -> str:
     return rate_unit(base) if rate else base
 
 
-def _signal_exprs(sig, t, lookup_input, scalar, q_pos):
+def signal_expressions(sig, t, lookup_input, scalar, q_pos):
     """(s, ṡ, s̈) expressions of a signal description."""
     kind = sig.type
     zero = ca.densify(ca.SX(1, 1))
@@ -127,6 +127,21 @@ def _signal_exprs(sig, t, lookup_input, scalar, q_pos):
     sdd = ca.jacobian(sd, tau)
     # the coefficients may be parameters or inputs: substitute time rather than closing a Function
     return tuple(ca.substitute([ca.densify(e) for e in (s, sd, sdd)], [tau], [t]))
+
+
+def body_kinematics(b, R_WB, p_W, v_B, w_B, scalar, modal=None):
+    """The body of the engine for description ``b``: a :class:`ModalBody` when ``modal`` = (modal
+    integrals, f, ḟ) is given for a flexible body, else a rigid body (``scalar`` resolves names)."""
+    if isinstance(b, FlexibleBodySpec):
+        data, f, fdot = modal
+        pts = {k: ca.vertcat(*[float(c) for c in xyz]) for k, xyz in b.points.items()}
+        return ModalBody(b.name, data, R_WB, p_W, v_B, w_B, f, fdot, pts)
+    I = b.inertia
+    ixx, iyy, izz = scalar(I.ixx), scalar(I.iyy), scalar(I.izz)
+    ixy, ixz, iyz = scalar(I.ixy), scalar(I.ixz), scalar(I.iyz)
+    J = ca.vertcat(ca.horzcat(ixx, -ixy, -ixz), ca.horzcat(-ixy, iyy, -iyz), ca.horzcat(-ixz, -iyz, izz))
+    pts = {k: ca.vertcat(*[scalar(c) for c in xyz]) for k, xyz in b.points.items()}
+    return BodyKinematics(b.name, scalar(b.mass), J, R_WB, p_W, v_B, w_B, pts)
 
 
 def build_tree(spec: VehicleSpec) -> KinematicTree:
@@ -218,14 +233,8 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
             n = modal_data[name].n_modes
             for k in range(n):
                 qdot[qi + k] = v[vi + k]
-            pts = {k: ca.vertcat(*[float(c) for c in xyz]) for k, xyz in b.points.items()}
-            return ModalBody(name, modal_data[name], R_WB, p_W, v_B, w_B, q[qi: qi + n], v[vi: vi + n], pts)
-        I = b.inertia
-        ixx, iyy, izz = scalar(I.ixx), scalar(I.iyy), scalar(I.izz)
-        ixy, ixz, iyz = scalar(I.ixy), scalar(I.ixz), scalar(I.iyz)
-        J = ca.vertcat(ca.horzcat(ixx, -ixy, -ixz), ca.horzcat(-ixy, iyy, -iyz), ca.horzcat(-ixz, -iyz, izz))
-        pts = {k: ca.vertcat(*[scalar(c) for c in xyz]) for k, xyz in b.points.items()}
-        return BodyKinematics(name, scalar(b.mass), J, R_WB, p_W, v_B, w_B, pts)
+            return body_kinematics(b, R_WB, p_W, v_B, w_B, scalar, (modal_data[name], q[qi: qi + n], v[vi: vi + n]))
+        return body_kinematics(b, R_WB, p_W, v_B, w_B, scalar)
 
     def point_of(body_name, pt):
         if isinstance(pt, str):
@@ -286,7 +295,7 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
                 tag = f"{j.name}.{m.name}"
                 pos, rate, acc = ca.SX.sym(tag + ".s"), ca.SX.sym(tag + ".sd"), ca.SX.sym(tag + ".sdd")
                 q_pos = q[entry_for[m.name][2]] if m.name in entry_for else None
-                pe, re, ae = _signal_exprs(m.signal, t, lookup_input, scalar, q_pos)
+                pe, re, ae = signal_expressions(m.signal, t, lookup_input, scalar, q_pos)
                 signals.append(Signal(tag, pos, rate, acc, pe, re, ae))
                 if m.name in entry_for:
                     qdot[entry_for[m.name][2]] = rate

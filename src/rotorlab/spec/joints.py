@@ -29,6 +29,7 @@ __all__ = [
     "PrismaticJointSpec",
     "UniversalJointSpec",
     "FixedJointSpec",
+    "SphericalJointSpec",
     "PrescribedJointSpec",
     "JointSpec",
     "UniversalAxisSpec",
@@ -191,6 +192,17 @@ class FixedJointSpec(_Joint):
         return []
 
 
+class SphericalJointSpec(_Joint):
+    """Ball joint: the joint points coincide, the relative rotation is free (3 rotational DOF).
+    Only the Lagrange-multiplier formulation (``formulation: lagrange``) has it: a kinematic tree
+    would need a quaternion per joint (use two or three revolutes, or a universal joint, there)."""
+
+    type: Literal["spherical"]
+
+    def motions(self) -> list[Motion]:
+        return []
+
+
 class PrescribedMotionSpec(BaseModel):
     """One driven rotation or translation of a prescribed joint."""
 
@@ -228,7 +240,7 @@ class PrescribedJointSpec(_Joint):
 
 JointSpec = Annotated[
     Union[FreeJointSpec, RevoluteJointSpec, PrismaticJointSpec, UniversalJointSpec,
-          FixedJointSpec, PrescribedJointSpec],
+          FixedJointSpec, SphericalJointSpec, PrescribedJointSpec],
     Field(discriminator="type"),
 ]
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from typing import Annotated, Union
+from typing import Annotated, Literal, Union
 
 from pydantic import (
     BaseModel,
@@ -33,7 +33,9 @@ from .joints import JointSpec
 from .loads import LoadSpecBase, load_spec_types
 from .scalars import NAME_PATTERN, Scalar, SymbolRef
 
-__all__ = ["ParameterSpec", "InputSpec", "SimulationDefaults", "VehicleSpec"]
+__all__ = ["ParameterSpec", "InputSpec", "SimulationDefaults", "StabilizationSpec", "VehicleSpec", "FORMULATIONS"]
+
+FORMULATIONS = ("tree", "lagrange")
 
 _STRICT = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
@@ -83,6 +85,16 @@ class SimulationDefaults(BaseModel):
     plot: list[str] = Field(default_factory=list, description="Channels plotted by default")
 
 
+class StabilizationSpec(BaseModel):
+    """Baumgarte stabilization of the Lagrange-multiplier formulation: the constraints C(q, t) = 0
+    are imposed at acceleration level as C̈ + 2 α Ċ + β² C = 0 (Baumgarte, Comput. Methods Appl.
+    Mech. Eng. 1 (1972) 1-16), so a drift of C or Ċ decays instead of growing."""
+
+    model_config = _STRICT
+    baumgarte_alpha: float = Field(10.0, ge=0.0, description="α: damping of the velocity-level drift [1/s]")
+    baumgarte_beta: float = Field(10.0, ge=0.0, description="β: frequency of the position-level correction [1/s]")
+
+
 class VehicleSpec(BaseModel):
     """A complete, validated vehicle description (frozen)."""
 
@@ -102,6 +114,12 @@ class VehicleSpec(BaseModel):
         default_factory=list, description="Derived signals (mixers, feedback laws, servos) usable by name in loads")
     loads: list[LoadSpecBase] = Field(default_factory=list)
     simulation: SimulationDefaults = Field(default_factory=SimulationDefaults)
+    formulation: Literal["tree", "lagrange"] = Field(
+        "tree", description="Equations of motion: 'tree' (velocity transformation on the kinematic tree, minimal "
+                            "coordinates) or 'lagrange' (every body free, joints as constraints with Lagrange "
+                            "multipliers; admits closed kinematic loops and spherical joints); docs/formulations.md")
+    stabilization: StabilizationSpec = Field(default_factory=StabilizationSpec,
+                                             description="Constraint stabilization of formulation 'lagrange'")
     geometry: list[GeometrySpec] = Field(
         default_factory=list, description="Display shapes on bodies (pictures only; not in the dynamics or the hash)")
 
@@ -259,11 +277,17 @@ class VehicleSpec(BaseModel):
     def _check_tree(self) -> None:
         parent_of: dict[str, tuple[int, str]] = {}
         for i, j in enumerate(self.joints):
+            if j.type == "spherical" and self.formulation == "tree":
+                raise ValueError(f"joints[{i}].type: a spherical joint needs formulation: lagrange (the kinematic "
+                                 f"tree has none; use a universal joint, or set formulation: lagrange)")
             if j.child in parent_of:
+                if self.formulation == "lagrange":
+                    continue          # a loop-closing joint: one more constraint between two bodies
                 k = parent_of[j.child][0]
                 raise ValueError(
                     f"joints[{i}].child: body {j.child!r} already has a parent joint "
-                    f"(joints[{k}] {self.joints[k].name!r}); closed loops are not supported"
+                    f"(joints[{k}] {self.joints[k].name!r}): a closed kinematic loop, which the kinematic tree "
+                    f"cannot describe; set formulation: lagrange"
                 )
             parent_of[j.child] = (i, j.parent)
         for b in self.bodies:
@@ -301,7 +325,9 @@ class VehicleSpec(BaseModel):
         """SHA-256 of the canonical JSON of the description (12 hex digits)."""
         # serialize_as_any: loads are declared as LoadSpecBase but carry the fields of their own type
         # display geometry is for pictures only: results and compiled code stay valid when it changes
-        text = json.dumps(self.model_dump(mode="json", by_alias=True, serialize_as_any=True, exclude={"geometry"}),
+        # the tree formulation ignores the stabilization: tree descriptions keep the hash they had before
+        exclude = {"geometry"} | ({"formulation", "stabilization"} if self.formulation == "tree" else set())
+        text = json.dumps(self.model_dump(mode="json", by_alias=True, serialize_as_any=True, exclude=exclude),
                           sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:12]
 

@@ -41,7 +41,7 @@ def test_spherical_double_pendulum_same_trajectory_in_both_formulations(pendulum
     coordinates to 1e-8 rad (measured 4e-11 rad); the constraints stay at |C| <= 1e-9 and |Ċ| <= 1e-8
     (measured 2e-11 and 3e-10); both conserve energy to 1e-9 of the potential energy."""
     tree, lag = pendulums
-    assert (tree.nv, lag.nv, lag.nq) == (4, 12, 14)
+    assert (tree.nv, lag.nv, lag.nq, lag.degrees_of_freedom) == (4, 12, 14, 4)
     rt = tree.simulate(1.0, dt=0.01, **TIGHT)
     rl = lag.simulate(1.0, dt=0.01, **TIGHT)
     assert rt.success and rl.success
@@ -117,6 +117,7 @@ def test_four_bar_loop_follows_its_one_degree_of_freedom_equation(four_bar):
     info = four_bar._graph.info
     assert len(info["constraint_rows"]) + len(info["redundant_rows"]) == 20
     assert len(info["constraint_rows"]) == 17 and info["closure_joints"] == ["loop"]
+    assert four_bar.degrees_of_freedom == 1
     r = four_bar.simulate(1.0, dt=0.01, **TIGHT)
     assert r.success
     crank = np.unwrap(r["crank_pivot.angle"])
@@ -210,3 +211,17 @@ def test_flexible_bodies_same_trajectory_in_both_formulations():
     assert np.ptp(rt["arm.z1"]) > 0.01 and np.ptp(rt["blade.z1"]) > 0.005 and np.ptp(rt["pivot.angle"]) > 0.3
     assert np.max(rl["constraint.position"]) <= 1e-10
     np.testing.assert_allclose(rl["energy.total"], rt["energy.total"], rtol=0, atol=1e-9)
+
+
+def test_cli_simulates_the_closed_loop_and_names_the_formulation_on_the_tree(tmp_path):
+    from typer.testing import CliRunner
+
+    from rotorlab.cli.app import app
+    runner = CliRunner()
+    out = tmp_path / "run.csv"
+    res = runner.invoke(app, ["simulate", str(FOUR_BAR), "--duration", "0.05", "--dt", "0.01", "--method", "adaptive",
+                              "--no-compile", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "crank_pivot.angle" in out.read_text().splitlines()[0] or "crank_pivot" in out.read_text()[:2000]
+    res = runner.invoke(app, ["simulate", str(FOUR_BAR), "--formulation", "tree", "--no-compile"])
+    assert res.exit_code == 2 and "closed kinematic loop" in res.output and "Traceback" not in res.output

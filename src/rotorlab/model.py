@@ -120,10 +120,11 @@ class Model:
 
     @property
     def degrees_of_freedom(self) -> int:
-        return self.nv
+        """nv for the tree formulation; nv minus the independent constraint rows for 'lagrange'."""
+        return self.nv - len(self._graph.info.get("constraint_rows", ()))
 
     def __repr__(self) -> str:
-        return (f"Model({self.name!r}: {len(self.body_names)} bodies, {self.nv} DOF, nx={self.nx}, "
+        return (f"Model({self.name!r}: {len(self.body_names)} bodies, {self.degrees_of_freedom} DOF, nx={self.nx}, "
                 f"nu={self.nu}, np={self.np})")
 
     def _repr_html_(self) -> str:

@@ -141,9 +141,9 @@ def check_finite(value: float | None, option: str, positive: bool = False) -> fl
     return value
 
 
-def load_model(vehicle: str):
+def load_model(vehicle: str, formulation: str | None = None):
     from .. import load
-    return load(vehicle)
+    return load(vehicle, formulation=formulation)
 
 
 def exists(path: str) -> Path:

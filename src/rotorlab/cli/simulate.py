@@ -61,6 +61,9 @@ def simulate(
                                                            help="Between --inputs samples"),
     wind: Path | None = typer.Option(None, "--wind", help="Wind description (YAML/JSON, e.g. {type: steps, ...}) "
                                      "replacing the vehicle's environment.wind"),
+    formulation: Literal["tree", "lagrange"] | None = typer.Option(
+        None, "--formulation", help="Equations of motion: tree (minimal coordinates) or lagrange (every body free, "
+        "joints as constraints; closed loops) (default: the vehicle's; docs/formulations.md)"),
     no_compile: bool = typer.Option(False, "--no-compile", help="Evaluate with the CasADi VM instead of gcc-compiled "
                                     "code (no compile wait; about as fast for very large graphs)"),
     initial: list[str] = typer.Option([], "--initial", help="Initial state STATE=VALUE [SI] (repeatable)"),
@@ -83,7 +86,7 @@ def simulate(
     check_outputs({"--out": (out, (".nc", ".csv")), "--plot": (plot, FIGURE_SUFFIXES)},
                   {"the vehicle file": vehicle, "--inputs": inputs_csv, "--wind": wind, "--at": at,
                    "--input": [v.partition("=")[2] for v in input_]})
-    model = load_model(vehicle)
+    model = load_model(vehicle, formulation)
     if wind is not None:
         from ..sim.scenarios import with_wind
         model = with_wind(model, wind)

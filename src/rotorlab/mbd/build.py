@@ -8,31 +8,13 @@ from typing import Any
 import casadi as ca
 
 from ..spec.vehicle import VehicleSpec
+from .energies import energy_and_momentum_outputs
 from .equations import velocity_transformation_equations
+from .lagrange import build_lagrange_functions
 from .rotations import rotation_to_euler_zyx
 from .tree import build_tree
 
 __all__ = ["build_functions"]
-
-
-def energy_and_momentum_outputs(tree, H: ca.SX, m_H: ca.SX, g) -> list[tuple[str, str, ca.SX]]:
-    """(name, unit, expression) of the energies and the world-frame momenta of the bodies of ``tree``:
-    T = ½ Hᵀ m^H H, V = gravity + strain + joint springs, linear and angular momentum (about the origin)."""
-    kinetic = 0.5 * ca.dot(H, m_H @ H)
-    potential = tree.spring_energy
-    lin_mom = ca.SX.zeros(3)
-    ang_mom = ca.SX.zeros(3)
-    for name in tree.body_order:
-        b = tree.bodies[name]
-        potential = potential + b.potential_energy(g)        # gravity (+ strain energy of a flexible body)
-        lin_b, ang_b = b.momentum_W()
-        lin_mom = lin_mom + lin_b
-        ang_mom = ang_mom + ang_b
-    out = [("energy.kinetic", "J", kinetic), ("energy.potential", "J", potential),
-           ("energy.total", "J", kinetic + potential)]
-    out += [(f"momentum.linear_{ax}", "kg m/s", lin_mom[k]) for k, ax in enumerate("xyz")]
-    out += [(f"momentum.angular_{ax}", "kg m^2/s", ang_mom[k]) for k, ax in enumerate("xyz")]
-    return out
 
 
 def build_functions(spec: VehicleSpec, *, environment: Any = None,
@@ -49,7 +31,6 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
     ``unconstrained`` (m^H, f^H), ``hdot`` (Ḣ_S S + Ḣ_S̄), ``H`` (body velocities), ``outputs``.
     """
     if spec.formulation == "lagrange":
-        from .lagrange import build_lagrange_functions
         return build_lagrange_functions(spec, environment=environment, load_functions=load_functions)
     tree = build_tree(spec)
     eq = velocity_transformation_equations(tree, environment, load_functions)

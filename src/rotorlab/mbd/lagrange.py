@@ -44,11 +44,12 @@ from ..spec.flexible import FlexibleBodySpec
 from ..spec.joints import rotation_matrix
 from ..spec.vehicle import VehicleSpec
 from ..units import rate_unit
+from .energies import energy_and_momentum_outputs
 from .equations import _total_wrenches
 from .joints import motion_chain
 from .linsolve import ldl_solve
 from .modal_integrals import modal_integrals
-from .rotations import quat_rate, quat_to_rotation, rotation_to_euler_zyx
+from .rotations import euler_to_quaternion_values, quat_rate, quat_to_rotation, rotation_to_euler_zyx
 from .tree import Coordinate, KinematicTree, Signal, body_kinematics, build_tree, signal_expressions
 
 __all__ = ["build_lagrange_functions", "spanning_tree", "MaximalState"]
@@ -376,7 +377,6 @@ class MaximalState:
 
     def tree_state(self, values: dict) -> tuple[np.ndarray, np.ndarray]:
         """(q_tree, v_tree) from joint initial values and named values (consumed from ``values``)."""
-        from .rotations import euler_to_quaternion_values
         q = np.zeros(len(self.tree_q))
         v = np.zeros(len(self.tree_v))
         for _j, _c, qi in self.tree_free:
@@ -499,7 +499,6 @@ def build_lagrange_functions(spec: VehicleSpec, *, environment: Any = None,
                              load_functions: Mapping[str, Callable] | None = None) -> tuple[dict, dict]:
     """The model functions of (t, x, u, p) of the Lagrange-multiplier formulation, x = [q; v; z] in
     maximal coordinates, with the layout information (as :func:`rotorlab.mbd.build.build_functions`)."""
-    from .build import energy_and_momentum_outputs
     system = _maximal_system(spec)
     tree = system.tree
     t, q, v, u, p = tree.t, tree.q, tree.v, tree.u, tree.p

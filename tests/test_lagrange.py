@@ -174,9 +174,10 @@ def test_spherical_pendulum_conserves_energy_and_vertical_angular_momentum():
 
 
 def _flexible_spec():
-    """A flexible arm on a rigid hub swinging about a revolute joint (fixed hub-arm joint), and a
-    flexible blade on a hub driven by a prescribed spin (an input-rate signal): every joint kind of
-    the flexible XSF, with beam bodies as parents and children."""
+    """A flexible arm on a rigid hub swinging about a revolute joint (fixed hub-arm joint) with a
+    spring-damper, a bead on a spring sliding on the hub (prismatic), and a flexible blade on a hub
+    driven by a prescribed spin (an input-rate signal): every joint kind of the flexible XSF, with
+    beam bodies as parents and children, and joint springs."""
     beam = {"length": 0.3, "mass_per_length": 0.1, "bending_stiffness_z": 0.6, "modes_z": 1, "tip_mass": 0.02,
             "tip_inertia": [1e-6, 1e-6, 1e-6], "ritz_functions": 6}
     return spec_from_dict({
@@ -185,9 +186,12 @@ def _flexible_spec():
         "bodies": [{"name": "hub", "mass": 0.05, "inertia": [1e-5, 1e-5, 1e-5], "points": {"root": [0.02, 0, 0]}},
                    {"name": "arm", "beam": beam},
                    {"name": "spinner", "mass": 0.05, "inertia": [1e-5, 1e-5, 2e-5], "points": {"root": [0.01, 0, 0]}},
-                   {"name": "blade", "beam": beam}],
+                   {"name": "blade", "beam": beam},
+                   {"name": "bead", "mass": 0.03, "inertia": [1e-6, 1e-6, 1e-6]}],
         "joints": [{"name": "pivot", "type": "revolute", "axis": "y", "parent": "world", "child": "hub",
-                    "initial": 0.8},
+                    "initial": 0.8, "spring": {"stiffness": 0.3, "damping": 0.002, "rest": 0.5}},
+                   {"name": "slide", "type": "prismatic", "axis": "z", "parent": "hub", "child": "bead",
+                    "initial": 0.05, "spring": {"stiffness": 40.0, "damping": 0.05, "rest": 0.02}},
                    {"name": "clamp", "type": "fixed", "parent": "hub", "child": "arm", "parent_point": "root"},
                    {"name": "shaft", "type": "prescribed", "parent": "world", "child": "spinner",
                     "parent_point": [1, 0, 0],
@@ -199,15 +203,17 @@ def _flexible_spec():
 
 
 def test_flexible_bodies_same_trajectory_in_both_formulations():
-    """Modal bodies joined by fixed, revolute and prescribed joints: 0.2 s of the swinging arm
-    (first mode 15 Hz) and the spun-up blade, RK8 at 2 ms in both: the pendulum angle and the modal
-    coordinates agree to 1e-9 (measured 6e-12 rad and 2e-12 m), the constraints hold to 1e-10."""
+    """Modal bodies joined by fixed, revolute, prismatic and prescribed joints with springs: 0.2 s of
+    the swinging arm (first mode 15 Hz), the sliding bead and the spun-up blade, RK8 at 2 ms in both:
+    joint and modal coordinates agree to 1e-9 (measured 3e-12 rad, 4e-13 m, 9e-13 m), the energies
+    to 1e-9 J (measured 2e-13 J), the constraints hold to 1e-10 (measured 9e-14)."""
     spec = _flexible_spec()
     tree, lag = rotorlab.build_model(spec), rotorlab.build_model(spec, formulation="lagrange")
     run = {"dt": 2e-3, "method": "rk8", "compiled": False}
     rt, rl = tree.simulate(0.2, **run), lag.simulate(0.2, **run)
-    for c in ("pivot.angle", "arm.z1", "blade.z1", "shaft.azimuth"):
+    for c in ("pivot.angle", "slide.position", "arm.z1", "blade.z1", "shaft.azimuth"):
         assert np.max(np.abs(rt[c] - rl[c])) <= 1e-9, c
+    assert np.ptp(rt["slide.position"]) > 0.01
     assert np.ptp(rt["arm.z1"]) > 0.01 and np.ptp(rt["blade.z1"]) > 0.005 and np.ptp(rt["pivot.angle"]) > 0.3
     assert np.max(rl["constraint.position"]) <= 1e-10
     np.testing.assert_allclose(rl["energy.total"], rt["energy.total"], rtol=0, atol=1e-9)

@@ -24,7 +24,8 @@ def model_info(model, source: str | None = None) -> dict:
                     "coordinates": [m.name for m in j.motions()]} for j in spec.joints],
         "loads": [{"name": ld.name or f"{ld.type}[{k}]", "type": ld.type, "bodies": ld.bodies()}
                   for k, ld in enumerate(spec.loads)],
-        "degrees_of_freedom": model.nv,
+        "degrees_of_freedom": model.degrees_of_freedom,
+        "formulation": model.formulation,
         "nq": model.nq, "nv": model.nv, "nz": model.nz, "nx": model.nx, "nu": model.nu, "np": model.np,
         "states": [{"name": n, "unit": u} for n, u in zip(model.state_names, model.state_units)],
         "inputs": [{"name": i.name, "unit": i.unit, "default": i.default, "description": i.description}
@@ -46,7 +47,8 @@ def info(vehicle: str = typer.Argument(..., help="Preset name or YAML/TOML vehic
         typer.echo(json.dumps(data, indent=2))
         return
     console.print(bold(model.name, f"  {_count(len(model.body_names), 'body', 'bodies')}, "
-                  f"{_count(model.nv, 'degree', 'degrees')} of freedom, "
+                  f"{_count(model.degrees_of_freedom, 'degree', 'degrees')} of freedom"
+                  + (f" (formulation {model.formulation})" if model.formulation != "tree" else "") + ", "
                   f"nx = {model.nx} (nq = {model.nq}, nv = {model.nv}, nz = {model.nz}), nu = {model.nu}, np = {model.np}"))
     if data["description"]:
         console.print(data["description"])

@@ -25,7 +25,7 @@ def table_html(headers, rows, caption: str = "") -> str:
 
 def model_html(model) -> str:
     spec = model.spec
-    head = (f"<b>{escape(model.name)}</b>: {len(model.body_names)} bodies, {model.nv} degrees of freedom, "
+    head = (f"<b>{escape(model.name)}</b>: {len(model.body_names)} bodies, {model.degrees_of_freedom} degrees of freedom, "
             f"nx = {model.nx}, nu = {model.nu}, np = {model.np}")
     desc = f"<p>{escape(' '.join(spec.description.split()))}</p>" if spec.description else ""
     joints = table_html(("joint", "type", "parent", "child"),

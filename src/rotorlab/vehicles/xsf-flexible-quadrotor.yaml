@@ -647,6 +647,10 @@ loads:
   density: rho
   inflow: uniform
   radial_points: 4
+# Formulation 'lagrange' (rotorlab.load(..., formulation="lagrange"), docs/formulations.md): the blades'
+# maximal coordinates turn at 1566 rad/s, so RK4 at 1e-4 s injects constraint drift at a rate that
+# the default Baumgarte gains (10 /s) do not hold; 2000 /s (beta dt = 0.2) keeps it bounded.
+stabilization: {baumgarte_alpha: 2000.0, baumgarte_beta: 2000.0}
 simulation:
   duration: 1.0
   dt: 0.0001

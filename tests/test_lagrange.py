@@ -136,6 +136,10 @@ def test_closed_loop_and_spherical_joint_are_refused_by_the_tree_formulation():
         rotorlab.load(FOUR_BAR, formulation="dae")
     with pytest.raises(SpecError, match=r"spherical joint needs formulation: lagrange"):
         spec_from_dict(_spherical_pendulum(formulation="tree"))
+    with pytest.raises(SpecError, match=r"baumgarte_beta"):
+        spec_from_dict({**_spherical_pendulum(), "stabilization": {"baumgarte_beta": -1.0}})
+    with pytest.raises(SpecError, match=r"formulation"):
+        spec_from_dict({**_spherical_pendulum(), "formulation": "dae"})
 
 
 def test_trim_and_linearize_on_the_lagrange_formulation_say_they_need_the_tree(four_bar):

@@ -71,7 +71,8 @@ class Model:
         self.parameter_names = [p.name for p in spec.parameters]
         self.parameter_units = [p.unit for p in spec.parameters]
         self.spec_hash = spec.spec_hash()
-        self._quat_slices = [slice(qi + 3, qi + 7) for _j, _c, qi in self._free_joints]
+        starts = info.get("quaternion_starts", [qi for _j, _c, qi in self._free_joints])
+        self._quat_slices = [slice(qi + 3, qi + 7) for qi in starts]
         self._check_plot_channels()
         self.workspace = Workspace(self)
         self._frozen = True
@@ -133,7 +134,8 @@ class Model:
 
     @property
     def quaternion_slices(self) -> list[slice]:
-        """Slices of x holding the unit quaternions (w, x, y, z) of the free joints."""
+        """Slices of x holding the unit quaternions (w, x, y, z) of the free joints (of every body in
+        formulation 'lagrange')."""
         return list(self._quat_slices)
 
     @property

@@ -567,8 +567,9 @@ def build_lagrange_functions(spec: VehicleSpec, *, environment: Any = None,
 
     out_names, out_units, out_exprs = [], [], []
     g = tree.scalar(spec.effective_gravity)
+    by_child = {j.child: j for j in system.tree_joints}
     for prefix, name, _qi in tree.free_joints:
-        if prefix == name:
+        if by_child[name].type != "free":
             continue                  # Euler angles of the bodies of free joints, named as in the tree
         eul = rotation_to_euler_zyx(tree.bodies[name].R_WB)
         for k, n in enumerate(("roll", "pitch", "yaw")):
@@ -625,7 +626,8 @@ def build_lagrange_functions(spec: VehicleSpec, *, environment: Any = None,
         "body_order": tree.body_order,
         "output_names": out_names,
         "output_units": out_units,
-        "free_joints": tree.free_joints,
+        "free_joints": [fj for fj in tree.free_joints if by_child[fj[1]].type == "free"],   # bodies on free joints
+        "quaternion_starts": [qi for _p, _b, qi in tree.free_joints],          # every body's pose
         "xdot_expr": (args, xdot),
         "aux_states": aux_info,
         "formulation": "lagrange",

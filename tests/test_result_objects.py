@@ -45,14 +45,14 @@ def test_operating_point_of_another_description_warns_and_a_bad_file_is_one_clea
     data = json.loads(path.read_text())
     data["spec_hash"] = "0123456789ab"
     path.write_text(json.dumps(data))
-    with pytest.warns(RotorlabWarning, match="another version of free-rigid-body"):
+    with pytest.warns(RotorlabWarning, match="another version of the free-rigid-body description"):
         OperatingPoint.load(path, model)
     del data["x0"]["base.vx"]
     path.write_text(json.dumps(data))
-    with pytest.raises(SpecError, match=r"no value for state\(s\) base\.vx"):
+    with pytest.warns(RotorlabWarning), pytest.raises(SpecError, match=r"op\.json: x0 lacks states base\.vx"):
         OperatingPoint.load(path, model)
     (tmp_path / "bad.json").write_text("{not json")
-    with pytest.raises(SpecError, match="cannot read operating point"):
+    with pytest.raises(SpecError, match="cannot parse operating point .*bad.json"):
         OperatingPoint.load(tmp_path / "bad.json", model)
 
 

@@ -339,15 +339,16 @@ def test_period_metric_needs_two_crossings():
 def test_a_first_ctrl_c_waits_for_the_dispatch_loop_and_a_second_interrupts_at_once():
     import signal
 
-    from rotorlab.sweeps.executors import _deferred_interrupt
+    from rotorlab.atomic_write import deferred_interrupt
     if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         pytest.skip("SIGINT has a non-default handler in this test process")
-    with _deferred_interrupt() as check_interrupt:
-        os.kill(os.getpid(), signal.SIGINT)
-        time.sleep(0.05)                  # the handler has run: only a flag is set
-        with pytest.raises(KeyboardInterrupt):
-            check_interrupt()
-        with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt):          # the held-back interrupt is raised on leaving
+        with deferred_interrupt() as check_interrupt:
             os.kill(os.getpid(), signal.SIGINT)
-            time.sleep(5)
+            time.sleep(0.05)                  # the handler has run: only a flag is set
+            with pytest.raises(KeyboardInterrupt):
+                check_interrupt()
+            with pytest.raises(KeyboardInterrupt):
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(5)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

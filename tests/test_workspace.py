@@ -70,3 +70,26 @@ def test_linearization_is_shared_by_models_of_one_description_and_exact():
     np.testing.assert_array_equal(la.A, lb.A)
     i, j = la.state_index("base.z"), la.state_index("base.vz")
     assert la.A[i, j] == pytest.approx(1.0, abs=1e-15)
+
+
+def test_trim_takes_its_parameters_and_warm_start_from_a_workspace():
+    """Hover of the rotor demo: the blade lift is ½ρ(Ωr)²S a θ₀ (no inflow), so the hover collective
+    scales with the weight, θ₀ ∝ g to within the coning's cos β (β of a few degrees: < 1 %). A trim in a
+    workspace with Mars gravity must use it; repeating it there starts at the solution."""
+    from rotorlab.analysis.trim_solver import TrimTarget, trim
+
+    model = rotorlab.load("flapping-rotor-demo")
+    ws = model.create_workspace({"g": 3.71})
+    earth = trim(model, TrimTarget(), free_inputs=["theta_0"])
+    mars = trim(model, TrimTarget(), free_inputs=["theta_0"], workspace=ws)
+    k = model.input_names.index("theta_0")
+    assert mars.u[k] / earth.u[k] == pytest.approx(3.71 / 9.80665, rel=0.01)
+    np.testing.assert_array_equal(mars.operating_point.p, ws.p)
+    vdot = model.state_derivative(0.0, mars.x, mars.u, ws.p)[model.nq:]
+    assert np.max(np.abs(vdot)) < 1e-8                                 # an equilibrium with the workspace's g
+    again = trim(model, TrimTarget(), free_inputs=["theta_0"], workspace=ws)
+    assert again.iterations <= 1 and again.u[k] == pytest.approx(mars.u[k], abs=1e-9)
+    cold = trim(model, TrimTarget(), free_inputs=["theta_0"], p=ws.p)
+    assert cold.iterations > again.iterations
+    with pytest.raises(RotorlabError, match="another model object"):
+        trim(model, TrimTarget(), free_inputs=["theta_0"], workspace=rotorlab.load("flapping-rotor-demo").workspace)

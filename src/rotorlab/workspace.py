@@ -6,8 +6,11 @@ shared by every Model object of the same description. What one *use* of a model 
 :class:`Workspace`: the numeric parameter values the model's methods default to, and what an
 analysis computed at those values and may reuse (e.g. the hover trim and linear model of the
 joint-position study). ``model.workspace`` is the model's own workspace; ``model.create_workspace``
-makes an independent one (one per thread or per run). ``rotorlab.load`` returns a new Model object
-per call, so two callers never share a workspace.
+makes an independent one (one per thread or per run), which ``simulate``, ``trim``, ``linearize`` and
+``fly`` take as ``workspace=``: its parameter values are the defaults of the call, and ``trim``
+warm-starts from the last trim of the same unknowns that converged in that workspace (a
+continuation in airspeed converges in fewer iterations). ``rotorlab.load`` returns a new Model
+object per call, so two callers never share a workspace.
 
 Examples
 --------
@@ -28,7 +31,13 @@ import numpy as np
 
 from .errors import RotorlabError
 
-__all__ = ["Workspace"]
+__all__ = ["Workspace", "parameter_vector"]
+
+
+def parameter_vector(model, p=None, workspace: Workspace | None = None) -> np.ndarray:
+    """The parameters of a call taking ``p=`` and ``workspace=``: over ``workspace``'s values if
+    given (checked to belong to ``model``), else over the model's own workspace."""
+    return model.parameters(p) if workspace is None else workspace.parameter_vector(model, p)
 
 
 class Workspace:
@@ -72,14 +81,29 @@ class Workspace:
 
     def reuse(self, key: Hashable, make: Callable[[], Any]) -> Any:
         """The stored result under ``key``, computed by ``make()`` the first time (bounded, LRU)."""
+        if key not in self._store:
+            self.store(key, make())
+        return self.stored(key)
+
+    def parameter_vector(self, model, p=None) -> np.ndarray:
+        """Parameter vector for a call on ``model`` with this workspace: ``p`` (None, a mapping by
+        name over this workspace's values, or a full vector); checks the workspace belongs to it."""
+        self.check(model)
+        return model.parameters(p, defaults=self.p)
+
+    def stored(self, key: Hashable, default: Any = None) -> Any:
+        """The result stored under ``key`` (``default`` if none)."""
         if key in self._store:
             self._store.move_to_end(key)
             return self._store[key]
-        value = make()
+        return default
+
+    def store(self, key: Hashable, value: Any) -> None:
+        """Store ``value`` under ``key`` (replacing it; bounded, LRU)."""
         self._store[key] = value
+        self._store.move_to_end(key)
         while len(self._store) > self.MAX_ENTRIES:
             self._store.popitem(last=False)
-        return value
 
     def clear(self) -> None:
         """Forget the stored results (parameter values are kept)."""

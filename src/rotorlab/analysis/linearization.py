@@ -35,6 +35,7 @@ from .. import _compat
 from ..errors import DimensionError, NotAnEquilibriumError, OperatingPointError, SpecError
 from ..mbd.rotations import quat_multiply, skew
 from ..units import rate_unit
+from ..workspace import parameter_vector
 
 __all__ = [
     "LinearModel",
@@ -491,7 +492,7 @@ def default_ignored_states(model) -> list[str]:
 
 def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Sequence[str] | None = None,
               tol: float = 1e-6, allow_non_equilibrium: bool = False, reduce_attitude: bool = True,
-              ignore_states: Sequence[str] | None = None) -> LinearModel:
+              ignore_states: Sequence[str] | None = None, workspace=None) -> LinearModel:
     r"""Exact linearization of ``model`` at (t, x0, u0, p), from the graph's Jacobians.
 
     With x = φ(ξ) the map from reduced coordinates (every free-joint quaternion replaced by the
@@ -527,6 +528,8 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
         Inputs (None: the description's defaults).
     p : array, mapping or None
         Parameters (None: defaults).
+    workspace : rotorlab.workspace.Workspace, optional
+        The workspace whose parameter values are the defaults (default: ``model.workspace``).
     t : float, optional
         Time [s] (matters for time-dependent prescribed motions and wind); default 0.
     outputs : list of str, optional
@@ -576,7 +579,7 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
     sym = _symbolic(model, reduce_attitude)
     x = _operating_state(model, x0)
     u = _inputs(model, u0)
-    pv = model.parameters(p)
+    pv = parameter_vector(model, p, workspace)
     A, B, xidot, Cy, Dy, y0, E, T = sym.evaluate(t, x, u, pv)
     xidot = xidot.reshape(-1)
     y0 = y0.reshape(-1)

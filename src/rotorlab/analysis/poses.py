@@ -77,4 +77,4 @@ def body_poses(model, result: Result, indices: np.ndarray | None = None) -> Body
         raw = np.asarray(fn(t[None, :], X.T, U.T, np.tile(np.asarray(p, float)[:, None], (1, idx.size)))).T
     nb = len(model.body_names)
     raw = raw.reshape(idx.size, nb, 12)
-    return BodyPoses(t, list(model.body_names), raw[:, :, :3].copy(), raw[:, :, 3:].reshape(idx.size, nb, 3, 3))
+    return BodyPoses(t, list(model.body_names), raw[:, :, :3].copy(), raw[:, :, 3:].reshape(idx.size, nb, 3, 3).transpose(0, 1, 3, 2))

@@ -63,7 +63,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -190,57 +189,91 @@ class OperatingPoint:
 
     def save(self, path, model=None, **extra) -> Path:
         """Write the point as JSON (:meth:`to_dict`, provenance of ``model`` if given, and ``extra``
-        fields such as ``success``), through a temporary file and an atomic rename."""
-        path = Path(path)
+        fields such as ``success``), through a temporary file and an atomic rename
+        (:mod:`rotorlab.atomic_write`)."""
+        from ..atomic_write import write_text
         data = {**self.to_dict(), **(provenance(model) if model is not None else {}), **extra}
         if model is None:
             data["spec_hash"] = self.spec_hash
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        try:
-            tmp.write_text(json.dumps(data, indent=2), encoding="utf-8")
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
-        return path
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        return write_text(path, json.dumps(data, indent=2))
 
     @classmethod
     def load(cls, path, model) -> OperatingPoint:
         """The point saved by :meth:`save` (or ``rotorlab trim --out``), for ``model``.
 
-        States and inputs are matched by name; a point made for another description (different
-        ``spec_hash``) loads with a :class:`~rotorlab.errors.RotorlabWarning`.
+        The file is checked before use (size, regular file, UTF-8, JSON): a point of another
+        vehicle is an error that names it; a point of an edited description of the same vehicle
+        (different ``spec_hash``) loads with a :class:`~rotorlab.errors.RotorlabWarning`, its
+        states and inputs matched by name; states, inputs and parameters must match the model by
+        name (or by count, for a list) and be finite.
 
         Raises
         ------
         SpecError
-            The file cannot be read, or lacks ``x0``, or names states the model does not have.
+            Naming the file and the entry that is wrong.
         """
-        path = Path(path)
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as err:
-            raise SpecError(f"cannot read operating point {path}: {err}") from None
-        if not isinstance(data, dict) or "x0" not in data:
-            raise SpecError(f"operating point {path}: expected a JSON object with 'x0'")
-        if data.get("spec_hash") and data["spec_hash"] != model.spec_hash:
-            warnings.warn(f"{path} was made for another version of {model.name} (description hash "
-                          f"{data['spec_hash']} vs {model.spec_hash})", RotorlabWarning, stacklevel=2)
-        if isinstance(data["x0"], dict):
-            missing = [n for n in model.state_names if n not in data["x0"]]
-            if missing:
-                raise SpecError(f"operating point {path}: no value for state(s) {', '.join(missing)} of {model.name}")
-            x0 = model.make_state(base=np.array([data["x0"][n] for n in model.state_names], dtype=float))
+        from ..limits import short
+        from ..spec.io import parse_document, read_document
+        where = f"operating point {short(path, 200)}"
+        if Path(path).suffix.lower() == ".json":
+            data, _ = read_document(path, "operating point")
         else:
-            x0 = model.make_state(base=data["x0"])
-        u0 = model.inputs(data.get("u0"))
-        p = None if data.get("p") is None else np.asarray(data["p"], dtype=float)
+            from ..limits import read_text
+            data = parse_document(read_text(path, "operating point"), "json", str(path), "operating point")
+        if not isinstance(data, dict) or "x0" not in data:
+            raise SpecError(f"{where}: not an operating point (expected a JSON object with x0, u0, as written by "
+                            f"'rotorlab trim --out')")
+        made_for = data.get("model")
+        if isinstance(made_for, str) and made_for != model.name:
+            raise SpecError(f"{where} is an operating point of {short(made_for)!r}, not of {model.name!r}")
+        spec_hash = str(data.get("spec_hash") or "")
+        if spec_hash and spec_hash != model.spec_hash:
+            warnings.warn(f"{where} was made from another version of the {model.name} description (hash "
+                          f"{short(spec_hash, 20)} vs {model.spec_hash}); its states and inputs are used by name",
+                          RotorlabWarning, stacklevel=2)
+        x0 = model.make_state(base=_named_vector(data["x0"], model.state_names, where, "x0", "states"))
+        u0 = model.inputs(_named_vector(data.get("u0") or {}, model.input_names, where, "u0", "inputs",
+                                        defaults=dict(zip(model.input_names, model.default_input()))))
+        p = data.get("p")
+        if p is not None:
+            p = _named_vector(p, model.parameter_names, where, "p", "parameters")
         residual = data.get("residual") or {}
-        target = None if data.get("target") is None else TrimTarget(**data["target"])
-        return cls(x0=x0, u0=u0, target=target, residual=np.asarray(list(residual.values()), dtype=float),
-                   equation_names=tuple(residual), t=float(data.get("t", 0.0)), p=p,
+        if not isinstance(residual, dict):
+            raise SpecError(f"{where}: residual must be an object by equation name")
+        try:
+            target = None if data.get("target") is None else TrimTarget(**data["target"])
+            t = float(data.get("t", 0.0))
+        except (TypeError, ValueError) as err:
+            raise SpecError(f"{where}: target or t is not valid ({short(str(err), 200)})") from None
+        return cls(x0=x0, u0=u0, target=target,
+                   residual=_named_vector(residual, tuple(residual), where, "residual", "equations"),
+                   equation_names=tuple(residual), t=t, p=p,
                    state_names=tuple(model.state_names), input_names=tuple(model.input_names),
-                   spec_hash=str(data.get("spec_hash", "")))
+                   spec_hash=spec_hash)
+
+
+def _named_vector(value, names, where: str, key: str, what: str, defaults: dict | None = None) -> np.ndarray:
+    """A vector ordered as ``names`` from a mapping by name or a list of the right length."""
+    from ..limits import short
+    if isinstance(value, dict):
+        unknown = [k for k in value if k not in names]
+        if unknown:
+            raise SpecError(f"{where}: {key} has {what} this model does not have: {', '.join(map(str, unknown[:5]))}")
+        missing = [n for n in names if n not in value and (defaults is None or n not in defaults)]
+        if missing:
+            raise SpecError(f"{where}: {key} lacks {what} {', '.join(missing[:5])}" + (" ..." if len(missing) > 5 else ""))
+        values = [value.get(n, (defaults or {}).get(n)) for n in names]
+    elif isinstance(value, list):
+        if len(value) != len(names):
+            raise SpecError(f"{where}: {key} has {len(value)} values, the model has {len(names)} {what}")
+        values = value
+    else:
+        raise SpecError(f"{where}: {key} must be an object by name or a list, got {type(value).__name__}")
+    for n, v in zip(names, values):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise SpecError(f"{where}: {key}.{n} must be a finite number, got {short(repr(v))}")
+    return np.asarray(values, dtype=float)
 
 
 @dataclass
@@ -653,7 +686,7 @@ def trim(model, target: TrimTarget | Mapping | None = None, *, free_inputs: Sequ
          x_guess=None, u_guess=None, p=None, t: float = 0.0,
          u_bounds: Mapping[str, tuple[float | None, float | None]] | None = None,
          ignore: Sequence[str] | None = None, tol: float = 1e-9, max_iterations: int = 100,
-         strict: bool = True) -> TrimResult:
+         strict: bool = True, workspace=None) -> TrimResult:
     r"""Steady operating point (trim) of ``model``: r(w) = S ẋ(t, x(w), u(w), p) = 0 (module docstring).
 
     Parameters
@@ -676,6 +709,11 @@ def trim(model, target: TrimTarget | Mapping | None = None, *, free_inputs: Sequ
         ``model.default_input()``); the base position (altitude: air density) comes from here.
     p : array or mapping, optional
         Parameters (default: the model's).
+    workspace : rotorlab.workspace.Workspace, optional
+        Its parameter values are the defaults, and without ``x_guess``/``u_guess`` the trim starts
+        from the last converged trim of the same unknowns in this workspace (a warm start; a
+        continuation in airspeed or climb rate then takes fewer iterations). Default: no warm start,
+        the model's parameters.
     t : float
         Time [s] of the trim (signals and wind are evaluated at t).
     u_bounds : mapping name -> (lo, hi), optional
@@ -713,11 +751,18 @@ def trim(model, target: TrimTarget | Mapping | None = None, *, free_inputs: Sequ
         raise ValueError(f"tol must be positive, got {tol!r}")
     if int(max_iterations) < 1:
         raise ValueError(f"max_iterations must be at least 1, got {max_iterations!r}")
+    if workspace is not None:
+        p = workspace.parameter_vector(model, p)
     problem = _Problem(model, target, free_inputs, free_states, fixed, x_guess, u_guess, p, t, u_bounds, ignore)
     target = problem.target
     iterations = 0
     method = "levenberg-marquardt"
     w = problem.w0
+    warm_key = ("trim warm start", tuple(problem.unknown_names), tuple(problem.equation_names))
+    if workspace is not None and x_guess is None and u_guess is None:
+        w_warm = workspace.stored(warm_key)
+        if w_warm is not None and len(w_warm) == len(w):
+            w = problem.w0 = np.clip(w_warm, problem.lbw, problem.ubw)
     ipopt_status = ""
     if problem.bounded and problem.active:
         w_ip, it_ip, ipopt_status = _ipopt(problem, int(max_iterations))
@@ -764,6 +809,8 @@ def trim(model, target: TrimTarget | Mapping | None = None, *, free_inputs: Sequ
                         equation_names=list(problem.equation_names), residual_norm=norm, iterations=iterations,
                         operating_point=op, unknown_names=list(problem.unknown_names), unknowns=np.asarray(w),
                         at_bounds=at_bounds, method=method, unsatisfied=unsatisfied)
+    if success and workspace is not None:
+        workspace.store(warm_key, np.asarray(w, dtype=float).copy())
     if not success and strict:
         raise TrimError(message, result)
     return result

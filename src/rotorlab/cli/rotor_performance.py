@@ -64,7 +64,7 @@ def rotor_performance(
                                              "rpm": spec.rotor_speed_rpm if rpm is None else rpm, "coaxial": coaxial,
                                              "annuli": annuli, "density_kg_m3": spec.density}, indent=1))
     if plot is not None:
-        _plot(res, coaxial, plot, spec.name)
+        res.plot(plot, title=spec.name)
     if as_json:
         typer.echo(json.dumps({c: np.asarray(table_data[c]).tolist() for c in columns}))
         return
@@ -98,23 +98,3 @@ def _console_table(data: dict, coaxial: bool, title: str):
     for k in range(n):
         table.add_row(*[fmt(float(values[k])) for _h, values, fmt in cols])
     return table
-
-
-def _plot(res, coaxial: bool, path: Path, title: str) -> None:
-    from ..plots.figure_file import pyplot, save_figure
-    plt = pyplot(True)
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    a.plot(res["CP"], res["CT"], "o-", ms=3)
-    a.set_xlabel("C_P")
-    a.set_ylabel("C_T")
-    a.grid(alpha=0.3)
-    b.plot(res["CT"], res["FM"], "o-", ms=3, label="FM (single-rotor definition)")
-    if coaxial:
-        b.plot(res["CT"], res["FM_coax"], "s-", ms=3, label="FM_coax (Leishman & Syal)")
-    b.set_xlabel("C_T")
-    b.set_ylabel("figure of merit")
-    b.legend(fontsize=8)
-    b.grid(alpha=0.3)
-    fig.suptitle(title)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=120)

@@ -79,8 +79,8 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
     # per body, in body_order: p_WB_W and R_WB (column-major), shared by poses and kinematics
     blocks = tree.substitute_signals([ca.vertcat(tree.bodies[n].p_WB_W, ca.vec(tree.bodies[n].R_WB))
                                       for n in tree.body_order])
-    # body poses for pictures: per body [p_WB_W (3); R_WB row-major (9)]
-    poses = ca.vertcat(*[ca.vertcat(blk[0:3], ca.vec(ca.reshape(blk[3:12], 3, 3).T)) for blk in blocks])
+    # body poses for pictures: per body [p_WB_W (3); R_WB column-major (9)], the head of kinematics
+    poses = ca.vertcat(*blocks)
     # body kinematics for sensors: per body p_WB_W, R_WB (column-major), then V', Ω' and their time
     # derivatives Ḣ = H_S v̇ + Ḣ_S S̄-terms (body-axis components), then the gravity scalar
     kinematics = ca.vertcat(*blocks, eq.H, eq.H_S @ eq.vdot + eq.Hdot_terms, g)

@@ -12,9 +12,8 @@ def plot_rotor_performance(result, out=None, *, title: str = ""):
 
     Writes ``out`` (.png/.pdf/.svg) if given and returns the matplotlib figure (closed when saved).
     """
-    import matplotlib
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    from .figure_file import pyplot, save_figure
+    plt = pyplot(out is not None)
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     a.plot(result["CP"], result["CT"], "o-", ms=3)
     a.set_xlabel("C_P")
@@ -30,6 +29,5 @@ def plot_rotor_performance(result, out=None, *, title: str = ""):
     fig.suptitle(title)
     fig.tight_layout()
     if out is not None:
-        from .figure_file import save_figure
         save_figure(fig, Path(out), dpi=120)
     return fig

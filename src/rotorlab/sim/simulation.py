@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import IntegrationError, RotorlabWarning, SpecError
 from ..provenance import provenance
+from ..workspace import parameter_vector
 from .evaluation import _check, _describe_blowup, _Evaluator, _progress
 from .inputs import input_schedule
 from .result import Result
@@ -46,7 +47,7 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
              method: str = "rk4", rtol: float = 1e-8, atol: float = 1e-10, t0: float = 0.0,
              output_dt: float | None = None, compiled: bool | None = None, progress: bool = False,
              scheme: str | None = None, max_state: float = DEFAULT_MAX_STATE, strict: bool = False,
-             events=None) -> Result:
+             events=None, workspace=None) -> Result:
     """Simulate ``model`` for ``duration`` seconds.
 
     Parameters
@@ -65,6 +66,8 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
         or an array of nu constants; or a function t -> array(nu).
     p : mapping or array, optional
         Parameter values (defaults from the description).
+    workspace : rotorlab.workspace.Workspace, optional
+        The workspace whose parameter values are the defaults (default: ``model.workspace``).
     method : {'rk4', 'rk8', 'adaptive', 'dop853', 'cvodes'}
         Compiled fixed-step RK4 or 8th-order Dormand-Prince (``rk8``); scipy's adaptive ``scheme``
         (default DOP853) with ``rtol``/``atol`` on the compiled ẋ; ``dop853``: the same adaptive
@@ -106,7 +109,7 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
     else:
         x0 = model.make_state(base=x0)
     x0 = model.normalize_state(x0)
-    pvec = model.parameters(p)
+    pvec = parameter_vector(model, p, workspace)
     schedule = input_schedule(model, inputs)
     wall0 = _time.perf_counter()
 

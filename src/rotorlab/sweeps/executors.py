@@ -4,11 +4,8 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import os
-import signal
-import threading
 from collections import deque
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 
 from ..errors import SpecError
 from .points import STATUS_FAILED
@@ -89,35 +86,6 @@ class _Runner:
             self.executor.shutdown(wait=False)
             if self.owned_client:
                 self.client.close()
-
-
-@contextmanager
-def _deferred_interrupt() -> Iterator[Callable[[], None]]:
-    """Ctrl-C while tasks are in flight only sets a flag; the returned check raises the
-    KeyboardInterrupt between tasks, in rotorlab's code. Raised at an arbitrary point instead, it
-    can land inside concurrent.futures' queue and lock handling and leave its shutdown waiting
-    forever (measured: a hang in 1 of 15 interrupts on a loaded machine). A second Ctrl-C
-    interrupts at once. Off the main thread, or under a user's own SIGINT handler, nothing changes."""
-    if threading.current_thread() is not threading.main_thread() \
-            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-        yield lambda: None
-        return
-    pressed: list[bool] = []
-
-    def on_sigint(signum, frame):
-        if pressed:
-            raise KeyboardInterrupt
-        pressed.append(True)
-
-    def check() -> None:
-        if pressed:
-            raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGINT, on_sigint)
-    try:
-        yield check
-    finally:
-        signal.signal(signal.SIGINT, previous)
 
 
 def _dispatch(runner: _Runner, queue: deque, chunk_size: int, make_task, take, bar,

@@ -52,7 +52,6 @@ import pickle
 import time
 from collections import deque
 from collections.abc import Mapping, Sequence
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Union
 
@@ -60,7 +59,7 @@ import numpy as np
 
 from ..atomic_write import deferred_interrupt
 from ..errors import SpecError
-from .executors import _deferred_interrupt, _dispatch, _Runner
+from .executors import _dispatch, _Runner
 from .metrics import Metric, as_metrics
 from .points import _RESERVED, STATUS_OK, _axis_attrs, _describe, _grid_axes
 from .scenarios import as_scenario
@@ -158,7 +157,7 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
         Passed on after saving the finished points.
     """
     from ..model import as_model
-    from ..provenance import __version__
+    from ..provenance import provenance, timestamp
 
     model = as_model(model_or_preset)
     spec_json = json.dumps(model.spec.model_dump(mode="json", by_alias=True, serialize_as_any=True), sort_keys=True)
@@ -188,15 +187,14 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
         raise SpecError("workers applies to the default process pool, not to executor='serial'")
 
     header = {
-        "model": model.name,
-        "spec_hash": model.spec_hash,
+        **provenance(model, created=False),
         "grid": json.dumps({k: v.tolist() for k, v in axes.items()}),
         "scenario": _describe(scenario),
         "metrics": json.dumps([_describe(e.fn) if e.name == _label(e.fn) else f"{e.name} = {_describe(e.fn)}"
                                for e in metrics]),
     }
     table = _Table(axes, kinds)
-    created = datetime.now(UTC).isoformat(timespec="seconds")
+    created = timestamp()
     path = Path(out) if out is not None else None
     if path is not None and path.exists() and resume:
         old = _load_matching(path, header)
@@ -217,8 +215,7 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
              "executor": "serial (calling process)" if serial else "none (every point already ok)"}
 
     def dataset():
-        attrs = {**header, "rotorlab_version": __version__, "created": created,
-                 "updated": datetime.now(UTC).isoformat(timespec="seconds"), "executor": state["executor"],
+        attrs = {**header, "created": created, "updated": timestamp(), "executor": state["executor"],
                  "computed_last_run": state["computed"]}
         return table.to_dataset(attrs, axis_attrs)
 
@@ -261,7 +258,7 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
                 # the first point in this process: the native code is compiled once (and cached on disk)
                 # before any worker starts; the bar starts after the default pool has forked its workers
                 take(_run_task(make_task([queue.popleft()])), bar)
-            with _deferred_interrupt() as check_interrupt:
+            with deferred_interrupt() as check_interrupt:
                 _dispatch(runner, queue, chunk_size, make_task, take, bar, check_interrupt)
         complete = True
     finally:

@@ -325,3 +325,16 @@ def test_ctrl_c_during_the_final_save_of_a_sweep_keeps_every_finished_point(tmp_
     direct = [model.simulate(0.2, dt=1e-3, p={"c": c}, compiled=False)["pivot.angle"][-1] for c in grid["c"]]
     np.testing.assert_array_equal(values, direct)
     assert only_file(tmp_path) == ["sweep.nc"]
+
+
+def test_a_file_that_must_be_new_is_never_replaced_and_no_temporary_is_left(tmp_path):
+    """replace=False (fitted vehicle files, exported presets): the old file keeps its bytes."""
+    from rotorlab.atomic_write import FileExistsSaveError, write_text
+    target = tmp_path / "mine.yaml"
+    target.write_text("precious\n")
+    with pytest.raises(FileExistsSaveError, match="mine.yaml: the file exists"):
+        write_text(target, "new\n", replace=False)
+    assert target.read_text() == "precious\n"
+    fresh = write_text(tmp_path / "sub" / "new.yaml", "new\n", replace=False)
+    assert fresh.read_text() == "new\n"
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["mine.yaml", "new.yaml", "sub"]

@@ -21,7 +21,7 @@ from typing import IO, Union
 
 from .errors import SaveError
 
-__all__ = ["atomic_path", "atomic_open", "write_text", "deferred_interrupt"]
+__all__ = ["atomic_path", "atomic_open", "write_text", "deferred_interrupt", "FileExistsSaveError"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -59,11 +59,32 @@ def _fsync_dir(folder: Path) -> None:
             os.close(fd)
 
 
+class FileExistsSaveError(SaveError, FileExistsError):
+    """A file that must be new (``replace=False``) exists already; nothing was written."""
+
+
+def _place(tmp: Path, target: Path, replace: bool) -> None:
+    """Move the finished temporary file onto ``target``: ``os.replace``, or with ``replace`` False a
+    hard link that fails if ``target`` exists (no clobbering of a file made in the meantime)."""
+    if replace:
+        os.replace(tmp, target)
+        return
+    try:
+        os.link(tmp, target)
+    except FileExistsError:
+        raise FileExistsSaveError(f"{target}: the file exists; choose another name or remove it") from None
+    except OSError:                              # a file system without hard links
+        if target.exists():
+            raise FileExistsSaveError(f"{target}: the file exists; choose another name or remove it") from None
+        os.replace(tmp, target)
+
+
 @contextlib.contextmanager
-def atomic_path(path: PathLike) -> Iterator[Path]:
+def atomic_path(path: PathLike, *, replace: bool = True) -> Iterator[Path]:
     """Yield a temporary path next to ``path`` with the same suffix (so format-by-suffix writers
     such as ``savefig`` and ``to_netcdf`` work); when the block ends without an exception the
-    temporary file is fsynced and replaces ``path``. The folder is created if missing."""
+    temporary file is fsynced and replaces ``path`` (with ``replace`` False: becomes ``path``, which
+    must not exist; :class:`FileExistsSaveError` otherwise). The folder is created if missing."""
     target = _target(path)
     folder = target.parent
     try:
@@ -77,7 +98,7 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
         yield tmp
         os.chmod(tmp, _mode_for(target))
         _fsync_file(tmp)
-        os.replace(tmp, target)
+        _place(tmp, target, replace)
         _fsync_dir(folder)
     except KeyboardInterrupt:
         tmp.unlink(missing_ok=True)
@@ -95,20 +116,20 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
 
 @contextlib.contextmanager
 def atomic_open(path: PathLike, mode: str = "w", *, encoding: str | None = "utf-8",
-                newline: str | None = None) -> Iterator[IO]:
+                newline: str | None = None, replace: bool = True) -> Iterator[IO]:
     """``open(path, mode)`` onto a temporary file that replaces ``path`` when the block succeeds."""
     if mode not in ("w", "wb", "wt"):
         raise ValueError(f"atomic_open: mode must be 'w', 'wt' or 'wb', got {mode!r}")
-    with atomic_path(path) as tmp:
+    with atomic_path(path, replace=replace) as tmp:
         kwargs = {} if "b" in mode else {"encoding": encoding, "newline": newline}
         with open(tmp, mode, **kwargs) as fh:
             yield fh
             fh.flush()
 
 
-def write_text(path: PathLike, text: str, encoding: str = "utf-8") -> Path:
-    """Write ``text`` to ``path`` atomically; returns the path."""
-    with atomic_open(path, "w", encoding=encoding) as fh:
+def write_text(path: PathLike, text: str, encoding: str = "utf-8", *, replace: bool = True) -> Path:
+    """Write ``text`` to ``path`` atomically (``replace`` False: only as a new file); returns the path."""
+    with atomic_open(path, "w", encoding=encoding, replace=replace) as fh:
         fh.write(text)
     return Path(path)
 

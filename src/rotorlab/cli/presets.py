@@ -45,9 +45,8 @@ def _export(name: str, target: Path) -> None:
         raise SpecError(f"--export {name} {target}: the preset is a {suffix} file; name the copy *{suffix}")
     if target.exists():
         raise SpecError(f"--export {name} {target}: the file exists; choose another name or remove it")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    with open(target, "x", encoding="utf-8") as fh:    # "x": never replaces a file made in the meantime
-        fh.write(source.read_text(encoding="utf-8"))
+    from ..atomic_write import write_text
+    write_text(target, source.read_text(encoding="utf-8"), replace=False)   # never replaces a file made meanwhile
     console.print(f"saved {target} (preset {name}; run it with: rotorlab simulate {target})")
 
 

@@ -191,6 +191,8 @@ class IdentResult:
         """Write the fitted vehicle as a YAML vehicle file, with the provenance (logs, estimates and
         standard errors, date, rotorlab version) in its header comment. Refuses to overwrite."""
         import yaml
+
+        from ..atomic_write import write_text
         path = Path(path)
         if path.exists():
             raise SpecError(f"{path}: exists; choose a new file for the fitted vehicle")
@@ -205,9 +207,5 @@ class IdentResult:
         lines.append("# provenance: " + json.dumps({"estimates": self.estimates, "std_errors": self.std_errors,
                                                    "logs": self.sources, "spec_hash": self.metadata.get("spec_hash")},
                                                   sort_keys=True))
-        path.parent.mkdir(parents=True, exist_ok=True)
         text = "\n".join(lines) + "\n" + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(path)
-        return path
+        return write_text(path, text, replace=False)

@@ -601,7 +601,7 @@ def build_lagrange_functions(spec: VehicleSpec, *, environment: Any = None,
     outputs = ca.vertcat(*sub(out_exprs)) if out_exprs else ca.SX(0, 1)
 
     blocks = sub([ca.vertcat(tree.bodies[n].p_WB_W, ca.vec(tree.bodies[n].R_WB)) for n in tree.body_order])
-    poses = ca.vertcat(*[ca.vertcat(blk[0:3], ca.vec(ca.reshape(blk[3:12], 3, 3).T)) for blk in blocks])
+    poses = ca.vertcat(*blocks)          # per body [p_WB_W (3); R_WB column-major (9)], as the tree's
     vdot_s = sub([vdot])[0]
     kinematics = ca.vertcat(*blocks, H, vdot_s, g)
     for name in tree.body_order:

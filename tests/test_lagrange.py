@@ -235,3 +235,21 @@ def test_cli_simulates_the_closed_loop_and_names_the_formulation_on_the_tree(tmp
     assert "crank_pivot.angle" in out.read_text().splitlines()[0] or "crank_pivot" in out.read_text()[:2000]
     res = runner.invoke(app, ["simulate", str(FOUR_BAR), "--formulation", "tree", "--no-compile"])
     assert res.exit_code == 2 and "closed kinematic loop" in res.output and "Traceback" not in res.output
+
+
+def test_projection_step_removes_the_drift_of_the_unstabilized_system(pendulums):
+    """Without Baumgarte terms (α = β = 0) RK4 at 10 ms lets the constraints drift (measured |C| =
+    3.8e-6 after 3 s); with ``stabilization.projection`` every step ends on C = 0 and Ċ = 0 (measured
+    3e-16, 1e-15) and the energy error is the tree formulation's at the same step (9.3e-7 vs 9.5e-7 J)."""
+    tree, _ = pendulums
+    data = rotorlab.load_vehicle_spec("spherical-double-pendulum").model_dump(mode="json", by_alias=True,
+                                                                               serialize_as_any=True)
+    runs = {}
+    for projection in (False, True):
+        spec = rotorlab.VehicleSpec.model_validate({**data, "formulation": "lagrange", "stabilization": {
+            "baumgarte_alpha": 0.0, "baumgarte_beta": 0.0, "projection": projection}})
+        runs[projection] = rotorlab.build_model(spec).simulate(3.0, dt=0.01, method="rk4", compiled=False)
+    rt = tree.simulate(3.0, dt=0.01, method="rk4", compiled=False)
+    assert np.max(runs[False]["constraint.position"]) > 1e-7
+    assert np.max(runs[True]["constraint.position"]) <= 1e-13 and np.max(runs[True]["constraint.velocity"]) <= 1e-13
+    assert np.ptp(runs[True]["energy.total"]) <= 2 * np.ptp(rt["energy.total"])

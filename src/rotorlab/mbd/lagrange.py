@@ -495,6 +495,33 @@ def _independent_rows(J: np.ndarray, tol: float = 1e-9) -> list[int]:
     return sorted(int(k) for k in piv[:rank])
 
 
+def _projection_function(tree: KinematicTree, args, arg_names, C, Cdot, J, M, sub) -> ca.Function:
+    """project(t, x, u, p) -> x: q ← q − C_qᵀ (C_q C_qᵀ)⁻¹ C (one Gauss-Newton step, quaternions
+    renormalised), then v ← v − M⁻¹Jᵀ (J M⁻¹ Jᵀ)⁻¹ Ċ at the projected q (the least kinetic energy
+    change), both solved by the sparse LDLᵀ of the quasi-definite matrices [0 A; Aᵀ W]."""
+    q, v = tree.q, tree.v
+    m = C.numel()
+    C_s, Cdot_s, J_s, M_s = sub([C, Cdot, J, M])
+    nb = sum(1 for c in tree.q_coords if not c.description.startswith("integrated"))   # driven ones stay
+    Cq = ca.jacobian(C_s, q[:nb])
+    K = ca.vertcat(ca.horzcat(ca.SX.zeros(m, m), Cq), ca.horzcat(Cq.T, ca.SX.eye(nb)))
+    dq = ldl_solve(K, ca.vertcat(-C_s, ca.SX.zeros(nb)))[m:]
+    q_new = ca.vertcat(q[:nb] + dq, q[nb:])
+    parts, start = [], 0
+    for _p, _b, qi in tree.free_joints:
+        parts += [q_new[start: qi + 3], q_new[qi + 3: qi + 7] / ca.norm_2(q_new[qi + 3: qi + 7])]
+        start = qi + 7
+    parts.append(q_new[start:])
+    q_new = ca.vertcat(*parts)
+    Kv = ca.vertcat(ca.horzcat(ca.SX.zeros(m, m), J_s), ca.horzcat(J_s.T, M_s))
+    dv = ldl_solve(Kv, ca.vertcat(-Cdot_s, ca.SX.zeros(v.numel())))[m:]
+    v_new = ca.substitute(v + dv, q, q_new)
+    x = args[1]
+    nz = x.numel() - q.numel() - v.numel()
+    x_new = ca.vertcat(q_new, v_new, x[q.numel() + v.numel():] if nz else ca.SX(0, 1))
+    return ca.Function("project", args, [ca.cse(x_new)], arg_names, ["x_projected"])
+
+
 def build_lagrange_functions(spec: VehicleSpec, *, environment: Any = None,
                              load_functions: Mapping[str, Callable] | None = None) -> tuple[dict, dict]:
     """The model functions of (t, x, u, p) of the Lagrange-multiplier formulation, x = [q; v; z] in
@@ -619,6 +646,8 @@ def build_lagrange_functions(spec: VehicleSpec, *, environment: Any = None,
         "constraints": constraints_fn,
         "multipliers": ca.Function("multipliers", args, sub([lam]), arg_names, ["lambda"]),
     }
+    if m and spec.stabilization.projection:
+        fns["project"] = _projection_function(tree, args, arg_names, C, Cdot, J, M, sub)
     mapper.constraints = constraints_fn
     info = {
         "q_coords": tree.q_coords,

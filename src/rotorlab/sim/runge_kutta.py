@@ -1,7 +1,8 @@
 """Fixed-step explicit Runge-Kutta schemes as CasADi graphs, looped in native code.
 
 One step x_{n+1} = x_n + h Σ b_i k_i,  k_i = f(t_n + c_i h, x_n + h Σ_j a_ij k_j, u(t_n + c_i h)),
-followed by the projection of every quaternion onto the unit sphere. ``mapaccum`` turns the step
+followed by the projection of every quaternion onto the unit sphere (and, for a Lagrange-multiplier
+model with ``stabilization.projection``, of the state onto its joint constraints). ``mapaccum`` turns the step
 into a loop over a chunk of steps that runs entirely in C (gcc-compiled where a compiler exists,
 the CasADi virtual machine otherwise: same graph, same numbers).
 
@@ -79,6 +80,12 @@ def rk_step_function(model, scheme: str = "rk4", symbols=ca.SX) -> ca.Function:
         parts.append(quat / ca.norm_2(quat))
         start = sl.stop
     parts.append(xn[start:])
+    xn = ca.vertcat(*parts)
+    project = model.functions.get("project")      # formulation 'lagrange' with stabilization.projection
+    if project is not None:
+        last = cs.index(1.0) if 1.0 in cs else len(cs) - 1
+        xn = project(t + h, xn, U[:, last], p)
+        parts = [xn]
     return ca.Function(f"{scheme}_step", [x, t, ca.vec(U), p, h], [ca.vertcat(*parts)],
                        ["x", "t", "U", "p", "h"], ["x_next"])
 

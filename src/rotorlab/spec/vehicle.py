@@ -93,6 +93,8 @@ class StabilizationSpec(BaseModel):
     model_config = _STRICT
     baumgarte_alpha: float = Field(10.0, ge=0.0, description="α: damping of the velocity-level drift [1/s]")
     baumgarte_beta: float = Field(10.0, ge=0.0, description="β: frequency of the position-level correction [1/s]")
+    projection: bool = Field(False, description="After every fixed step (rk4, rk8): q projected onto C = 0 (one "
+                                                "Gauss-Newton step) and v onto Ċ = 0 (least kinetic energy)")
 
 
 class VehicleSpec(BaseModel):

@@ -648,9 +648,10 @@ loads:
   inflow: uniform
   radial_points: 4
 # Formulation 'lagrange' (rotorlab.load(..., formulation="lagrange"), docs/formulations.md): the blades'
-# maximal coordinates turn at 1566 rad/s, so RK4 at 1e-4 s injects constraint drift at a rate that
-# the default Baumgarte gains (10 /s) do not hold; 2000 /s (beta dt = 0.2) keeps it bounded.
-stabilization: {baumgarte_alpha: 2000.0, baumgarte_beta: 2000.0}
+# maximal coordinates turn at 1566 rad/s, so RK4 at 1e-4 s injects constraint drift faster than the
+# default Baumgarte gains (10 /s) remove it (|C| 1.3e-4 after 0.05 s); the projection after every
+# fixed step keeps |C| at 5e-16.
+stabilization: {baumgarte_alpha: 10.0, baumgarte_beta: 10.0, projection: true}
 simulation:
   duration: 1.0
   dt: 0.0001

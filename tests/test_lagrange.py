@@ -49,6 +49,11 @@ def test_spherical_double_pendulum_same_trajectory_in_both_formulations(pendulum
         assert np.max(np.abs(rt[c] - rl[c])) <= 1e-8, c
         assert np.max(np.abs(rt[f"{c}_rate"] - rl[f"{c}_rate"])) <= 1e-7, c
     assert np.ptp(rt["elbow.angle_y"]) > 0.5          # it really swings
+    # the bodies' poses (pictures, animations) are the same at the same instant
+    k = len(rt.time) // 2
+    pose = {m: np.asarray(m.functions["poses"](rt.time[k], np.array([r[n][k] for n in m.state_names]), m.inputs(),
+                                               m.parameters())).ravel() for m, r in ((tree, rt), (lag, rl))}
+    np.testing.assert_allclose(pose[tree], pose[lag], atol=1e-8)
     assert np.max(rl["constraint.position"]) <= 1e-9 and np.max(rl["constraint.velocity"]) <= 1e-8
     scale = abs(rt["energy.potential"][0])
     assert np.ptp(rl["energy.total"]) <= 1e-9 * scale and np.ptp(rt["energy.total"]) <= 1e-9 * scale

@@ -119,9 +119,9 @@ def test_four_bar_loop_follows_its_one_degree_of_freedom_equation(four_bar):
     redundant (the plane constrained four times over), 17 kept: 1 degree of freedom (Grübler). The
     crank angle follows the 1-DOF Lagrange equation to 5e-8 rad over 1 s of large swings (measured
     6e-9 rad), energy is conserved to 1e-9 of the kinetic energy and the constraints hold to 1e-9."""
-    info = four_bar._graph.info
-    assert len(info["constraint_rows"]) + len(info["redundant_rows"]) == 20
-    assert len(info["constraint_rows"]) == 17 and info["closure_joints"] == ["loop"]
+    rows = four_bar.constraint_rows
+    assert len(rows["kept"]) + len(rows["redundant"]) == 20
+    assert len(rows["kept"]) == 17 and rows["closures"] == ["loop"]
     assert four_bar.degrees_of_freedom == 1
     r = four_bar.simulate(1.0, dt=0.01, **TIGHT)
     assert r.success
@@ -172,7 +172,6 @@ def test_spherical_pendulum_conserves_energy_and_vertical_angular_momentum():
     invariants (gravity has no moment about it); the rod tumbles in all three rotations."""
     model = rotorlab.build_model(spec_from_dict(_spherical_pendulum()))
     x0 = model.make_state({"rod.wx": 3.0, "rod.wz": 5.0, "rod.wy": -1.0})
-    x0 = model._graph.info["maximal_state"].assemble(x0, model.parameters(), model.inputs())
     r = model.simulate(1.0, dt=0.02, x0=x0, **TIGHT)
     assert r.success
     E, Lz = r["energy.total"], r["momentum.angular_z"]

@@ -303,6 +303,15 @@ class Model:
         y = np.asarray(self.functions["outputs"](*self._args(t, x, u, p))).reshape(-1)
         return dict(zip(self.output_names, y.tolist()))
 
+    @property
+    def constraint_rows(self) -> dict[str, list[str]]:
+        """Formulation 'lagrange': the constraint rows kept in the equations (``'kept'``, named
+        ``<joint>.<row>``), the redundant ones left out (``'redundant'``) and the loop-closing joints
+        (``'closures'``); empty lists for the tree formulation."""
+        info = self._graph.info
+        return {"kept": list(info.get("constraint_rows", [])), "redundant": list(info.get("redundant_rows", [])),
+                "closures": list(info.get("closure_joints", []))}
+
     def constraint_residuals(self, t: float, x: ArrayLike, u=None, p=None) -> tuple[np.ndarray, np.ndarray]:
         """Formulation 'lagrange': (C, Ċ), the joint constraints and their rates at a state (all rows,
         redundant ones included; see docs/formulations.md). Empty arrays for the tree formulation."""

@@ -31,6 +31,7 @@ from .flexible import FlexibleBodySpec
 from .geometry import GeometrySpec
 from .joints import JointSpec
 from .loads import LoadSpecBase, load_spec_types
+from .rotor_assembly import RotorAssemblySpec, expand_rotors, locate_in_rotors
 from .scalars import NAME_PATTERN, Scalar, SymbolRef
 
 __all__ = ["ParameterSpec", "InputSpec", "SimulationDefaults", "VehicleSpec"]
@@ -104,6 +105,15 @@ class VehicleSpec(BaseModel):
     simulation: SimulationDefaults = Field(default_factory=SimulationDefaults)
     geometry: list[GeometrySpec] = Field(
         default_factory=list, description="Display shapes on bodies (pictures only; not in the dynamics or the hash)")
+    rotors: list[RotorAssemblySpec] = Field(
+        default_factory=list, exclude=True,
+        description="Rotors described once, expanded into bodies, joints and rotor_blade loads before validation "
+                    "(spec/rotor_assembly.py); kept for reference, left out of the dump and the hash")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _expand_rotors(cls, data):
+        return expand_rotors(data)
 
     @field_serializer("loads")
     def _dump_loads(self, loads, info):
@@ -138,11 +148,14 @@ class VehicleSpec(BaseModel):
     # ---------------------------------------------------------------- whole-vehicle checks
     @model_validator(mode="after")
     def _check_vehicle(self):
-        symbols = self._check_names()
-        self._check_references(symbols)
-        self._check_derived(symbols)
-        self._check_tree()
-        self._check_inertias()
+        try:
+            symbols = self._check_names()
+            self._check_references(symbols)
+            self._check_derived(symbols)
+            self._check_tree()
+            self._check_inertias()
+        except ValueError as err:
+            raise ValueError(locate_in_rotors(self.rotors, self, str(err))) from None
         return self
 
     def _check_names(self) -> dict[str, str]:

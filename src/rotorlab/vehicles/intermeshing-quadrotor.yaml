@@ -3,7 +3,9 @@
 # (seed 000, Fig. 6, eqs. 17-22) whose first axis is the prescribed spin Omega about the shaft z
 # and whose second is the teeter (flap) about the rotor's x axis with spring k_r and damper c_r
 # (Fig. 7, eqs. 26-27). Blade-element loads on both blades of every rotor (rotor_blade, uniform
-# momentum inflow; eqs. 24-25 are their closed forms for ideal twist).
+# momentum inflow; eqs. 24-25 are their closed forms for ideal twist). Each rotor is written once
+# under rotors: (a teetering hub) and expands into its body rotor<k>, its universal joint hub<k>
+# (states hub<k>.azimuth, hub<k>.flap) and the loads rotor<k>a (blade A) and rotor<k>b (blade B).
 # Frames (NED): fuselage x forward, y right, z down, origin at the fuselage centre of mass. Rotors:
 # 1 front left, 2 front right, 3 rear left, 4 rear right; hubs 0.42 m fore/aft, 0.10 m left/right,
 # 0.20 m above the fuselage centre of mass; every shaft inclined 12 deg outward (left rotors about
@@ -74,141 +76,82 @@ bodies:
       hub2: [0.42, 0.10, -0.20]
       hub3: [-0.42, -0.10, -0.20]
       hub4: [-0.42, 0.10, -0.20]
-  - {name: rotor1, mass: m_rotor, inertia: {ixx: Ixx_rotor, iyy: Iyy_rotor, izz: Izz_rotor}}   # front left
-  - {name: rotor2, mass: m_rotor, inertia: {ixx: Ixx_rotor, iyy: Iyy_rotor, izz: Izz_rotor}}   # front right
-  - {name: rotor3, mass: m_rotor, inertia: {ixx: Ixx_rotor, iyy: Iyy_rotor, izz: Izz_rotor}}   # rear left
-  - {name: rotor4, mass: m_rotor, inertia: {ixx: Ixx_rotor, iyy: Iyy_rotor, izz: Izz_rotor}}   # rear right
 joints:
   - {name: base, type: free, parent: world, child: fuselage}
-  - name: hub1                  # front left: shaft inclined 12 deg to the left, clockwise seen from above
-    type: universal
+# Rotor mass data (docs/intermeshing-quadrotor.md): two 0.09 kg blades as uniform rods from the shaft
+# to R and a 0.07 kg hub cylinder r = 25 mm, h = 30 mm. They derive 0.25 kg and the inertias
+# Ixx_rotor, Iyy_rotor, Izz_rotor to the digits given there; mass and inertia name those parameters
+# so that they stay symbolic (sweeps, identification).
+rotors:
+  - name: rotor1                # front left: shaft inclined 12 deg to the left, clockwise seen from above
     parent: fuselage
-    child: rotor1
-    parent_point: hub1
+    hub_point: hub1
     parent_rotation: [{axis: x, angle_deg: -12}]
-    axes:
-      - {axis: z, coordinate: azimuth, prescribed: {type: input_rate, rate: rotor_speed, initial: 0.0}}
-      - {axis: x, coordinate: flap, spring: {stiffness: k_r, damping: c_r}}
-  - name: hub2                  # front right: shaft inclined 12 deg to the right, counterclockwise seen from above
-    type: universal
-    parent: fuselage
-    child: rotor2
-    parent_point: hub2
-    parent_rotation: [{axis: x, angle_deg: 12}]
-    axes:
-      - {axis: -z, coordinate: azimuth, prescribed: {type: input_rate, rate: rotor_speed, initial: 1.5707963267948966}}
-      - {axis: x, coordinate: flap, spring: {stiffness: k_r, damping: c_r}}
-  - name: hub3                  # rear left: shaft inclined 12 deg to the left, counterclockwise seen from above
-    type: universal
-    parent: fuselage
-    child: rotor3
-    parent_point: hub3
-    parent_rotation: [{axis: x, angle_deg: -12}]
-    axes:
-      - {axis: -z, coordinate: azimuth, prescribed: {type: input_rate, rate: rotor_speed, initial: 1.5707963267948966}}
-      - {axis: x, coordinate: flap, spring: {stiffness: k_r, damping: c_r}}
-  - name: hub4                  # rear right: shaft inclined 12 deg to the right, clockwise seen from above
-    type: universal
-    parent: fuselage
-    child: rotor4
-    parent_point: hub4
-    parent_rotation: [{axis: x, angle_deg: 12}]
-    axes:
-      - {axis: z, coordinate: azimuth, prescribed: {type: input_rate, rate: rotor_speed, initial: 0.0}}
-      - {axis: x, coordinate: flap, spring: {stiffness: k_r, damping: c_r}}
-loads:
-  - type: rotor_blade
-    name: rotor1a             # blade A of rotor 1, span along +y of the rotor
-    body: rotor1
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: 90}]
-    rotor: &rotor_cw
-      {blades: 2, radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, rotation: 1,
-       airfoil: {lift_slope: 5.7, cd0: 0.015, cd2: 0.0}}
+    spin: 1
     rotor_speed: rotor_speed
+    azimuth: 0.0
+    hub: {type: teetering, joint: hub1, spring: &teeter {stiffness: k_r, damping: c_r}, mass: 0.07, radius: 0.025, height: 0.03}
+    blades: 2
+    geometry: &geometry
+      {radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, airfoil: {lift_slope: 5.7, cd0: 0.015, cd2: 0.0}}
+    blade: &blade {mass: 0.09, start: 0.0}
+    mass: m_rotor
+    inertia: &inertia {ixx: Ixx_rotor, iyy: Iyy_rotor, izz: Izz_rotor}
     collective: theta_r1
     density: rho
     inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor1b             # blade B of rotor 1, span along -y of the rotor
-    body: rotor1
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: -90}]
-    rotor: *rotor_cw
+    radial_points: 4            # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
+  - name: rotor2                # front right: shaft inclined 12 deg to the right, counterclockwise seen from above
+    parent: fuselage
+    hub_point: hub2
+    parent_rotation: [{axis: x, angle_deg: 12}]
+    spin: -1
     rotor_speed: rotor_speed
-    collective: theta_r1
-    density: rho
-    inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor2a             # blade A of rotor 2, span along +y of the rotor
-    body: rotor2
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: 90}]
-    rotor: &rotor_ccw
-      {blades: 2, radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, rotation: -1,
-       airfoil: {lift_slope: 5.7, cd0: 0.015, cd2: 0.0}}
-    rotor_speed: rotor_speed
+    azimuth: 1.5707963267948966
+    hub: {type: teetering, joint: hub2, spring: *teeter, mass: 0.07, radius: 0.025, height: 0.03}
+    blades: 2
+    geometry: *geometry
+    blade: *blade
+    mass: m_rotor
+    inertia: *inertia
     collective: theta_r2
     density: rho
     inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor2b             # blade B of rotor 2, span along -y of the rotor
-    body: rotor2
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: -90}]
-    rotor: *rotor_ccw
+    radial_points: 4
+  - name: rotor3                # rear left: shaft inclined 12 deg to the left, counterclockwise seen from above
+    parent: fuselage
+    hub_point: hub3
+    parent_rotation: [{axis: x, angle_deg: -12}]
+    spin: -1
     rotor_speed: rotor_speed
-    collective: theta_r2
-    density: rho
-    inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor3a             # blade A of rotor 3, span along +y of the rotor
-    body: rotor3
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: 90}]
-    rotor: *rotor_ccw
-    rotor_speed: rotor_speed
+    azimuth: 1.5707963267948966
+    hub: {type: teetering, joint: hub3, spring: *teeter, mass: 0.07, radius: 0.025, height: 0.03}
+    blades: 2
+    geometry: *geometry
+    blade: *blade
+    mass: m_rotor
+    inertia: *inertia
     collective: theta_r3
     density: rho
     inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor3b             # blade B of rotor 3, span along -y of the rotor
-    body: rotor3
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: -90}]
-    rotor: *rotor_ccw
+    radial_points: 4
+  - name: rotor4                # rear right: shaft inclined 12 deg to the right, clockwise seen from above
+    parent: fuselage
+    hub_point: hub4
+    parent_rotation: [{axis: x, angle_deg: 12}]
+    spin: 1
     rotor_speed: rotor_speed
-    collective: theta_r3
-    density: rho
-    inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor4a             # blade A of rotor 4, span along +y of the rotor
-    body: rotor4
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: 90}]
-    rotor: *rotor_cw
-    rotor_speed: rotor_speed
+    azimuth: 0.0
+    hub: {type: teetering, joint: hub4, spring: *teeter, mass: 0.07, radius: 0.025, height: 0.03}
+    blades: 2
+    geometry: *geometry
+    blade: *blade
+    mass: m_rotor
+    inertia: *inertia
     collective: theta_r4
     density: rho
     inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
-  - type: rotor_blade
-    name: rotor4b             # blade B of rotor 4, span along -y of the rotor
-    body: rotor4
-    root_point: [0, 0, 0]
-    blade_rotation: [{axis: z, angle_deg: -90}]
-    rotor: *rotor_cw
-    rotor_speed: rotor_speed
-    collective: theta_r4
-    density: rho
-    inflow: uniform
-    radial_points: 4          # 4 Gauss points: exact to degree 7 in r; 8 points change the flight by 1.7e-6 rad/s
+    radial_points: 4
 simulation:
   duration: 2.0
   dt: 0.0002

@@ -27,9 +27,9 @@ span axis, no thickness). About the shaft point, in blade axes (x span, y chord,
     m_b = μ (R − r_s),   S_1 = μ (R² − r_s²)/2,   I_flap = μ (R³ − r_s³)/3,   I_chord = ∫ μ c²/12 dy,
     J = diag(I_chord, I_flap, I_flap + I_chord)
 
-(the rod from r_s to R about the shaft: I = m_b (R³ − r_s³)/(3 (R − r_s)), e.g. Meriam & Kraige,
-*Engineering Mechanics: Dynamics*, Appendix B, slender rod, by the parallel-axis theorem; the chord
-term is the thin plate's, perpendicular-axis theorem). The hub is a point mass on the shaft, or a
+(I_flap is the slender rod from r_s to R about the shaft, m_b (R³ − r_s³)/(3 (R − r_s)): the rod's
+m L²/12 about its centre moved by the parallel-axis theorem; the chord term is the thin plate's,
+and I_lag = I_flap + I_chord the perpendicular-axis theorem). The hub is a point mass on the shaft, or a
 solid cylinder about the shaft (I_z = m r²/2, I_x = I_y = m (3r² + h²)/12) or a given inertia. The
 rotor body's inertia is Σ_k R_z(φ_k) J R_z(φ_k)ᵀ plus the hub's, moved to the common centre of mass
 by the parallel-axis theorem (J_G = J_O − M (|d|² 1 − d dᵀ)); an articulated blade's is J about its own
@@ -484,18 +484,27 @@ def expand_rotors(data: Any) -> Any:
     return {**data, "rotors": validated, "bodies": bodies, "joints": joints, "loads": loads}
 
 
+#: fields of a generated blade load that come from a field of the rotor entry
+_LOAD_FIELDS = {"collective": "collective", "density": "density", "rotor_speed": "rotor_speed", "rotor": "geometry"}
+
+
 def locate_in_rotors(rotors: list[RotorAssemblySpec], spec, message: str) -> str:
-    """Add to a whole-vehicle error about a generated body, joint or load which rotor entry made it
-    (the generated items follow the explicit ones, rotor by rotor)."""
-    match = re.match(r"(bodies|joints|loads)\[(\d+)\]", message)
+    """Point a whole-vehicle error about a generated body, joint or load at the rotor entry that made it
+    (the generated items follow the explicit ones, rotor by rotor): ``loads[3].collective: ...`` becomes
+    ``rotors[1].collective: ... (in the generated load 'rotor2b')``."""
+    match = re.match(r"(bodies|joints|loads)\[(\d+)\](?:\.(\w+))?", message)
     if not match or not rotors:
         return message
-    kind, index = match.group(1), int(match.group(2))
+    kind, index, field = match.group(1), int(match.group(2)), match.group(3)
     counts = [len(assembly_names(rotor)[kind]) for rotor in rotors]
     first = len(getattr(spec, kind)) - sum(counts)
     for i, (rotor, count) in enumerate(zip(rotors, counts)):
         if first <= index < first + count:
             name = getattr(getattr(spec, kind)[index], "name", "")
+            what = {"bodies": "body", "joints": "joint", "loads": "load"}[kind]
+            if kind == "loads" and field in _LOAD_FIELDS:
+                rest = message[match.end():]
+                return f"rotors[{i}].{_LOAD_FIELDS[field]}{rest} (in the generated {what} {name!r})"
             return f"{message} (generated as {name!r} by rotors[{i}] {rotor.name!r})"
         first += count
     return message

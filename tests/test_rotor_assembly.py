@@ -52,7 +52,7 @@ def test_intermeshing_rotor_data_derive_the_documented_inertias():
 
 BASE = {
     "name": "rotor-rig",
-    "inputs": [{"name": "omega", "default": 100.0}, {"name": "theta", "default": 0.1}],
+    "inputs": [{"name": "omega", "default": 100.0}, {"name": "omega_dot"}, {"name": "theta", "default": 0.1}],
     "bodies": [{"name": "stand", "mass": 10.0, "inertia": [1.0, 1.0, 1.0], "points": {"top": [0, 0, -1.0]}}],
     "joints": [{"name": "ground", "type": "fixed", "parent": "world", "child": "stand"}],
     "rotors": [{"name": "main", "parent": "stand", "hub_point": "top", "rotor_speed": "omega",
@@ -159,7 +159,7 @@ def test_articulated_rotor_expands_into_hinged_blades_with_the_demo_blade_inerti
                                    "spring": {"stiffness": 20.0, "damping": 0.05},
                                    "mass": 0.3, "inertia": [0.001, 0.001, 0.0015]},
                               blades=4, geometry={"radius": 0.75, "root_cutout": 0.1, "chord": 0.05},
-                              blade={"mass": 0.15}))
+                              blade={"mass": 0.15}, rotor_accel="omega_dot", spin=-1, azimuth=0.3))
     names = [b.name for b in spec.bodies]
     assert names == ["stand", "main", "main_blade1", "main_blade2", "main_blade3", "main_blade4"]
     blade = spec.bodies[2]
@@ -169,18 +169,20 @@ def test_articulated_rotor_expands_into_hinged_blades_with_the_demo_blade_inerti
     assert blade.inertia.izz == pytest.approx(0.006125 + 3.125e-05, rel=1e-12)    # thin plate: I_z = I_x + I_y
     hinges = [j for j in spec.joints if j.name.startswith("main_hinge")]
     assert [j.parent for j in hinges] == ["main"] * 4 and hinges[0].child_point == pytest.approx([-0.35, 0, 0])
-    for j, phi in zip(hinges, blade_azimuths(4, 1)):
+    for j, phi in zip(hinges, blade_azimuths(4, -1)):
         # the hinge at e on the blade's radial line, its axis along the chord
         assert j.parent_point == pytest.approx([0.05 * math.cos(math.radians(phi)), 0.05 * math.sin(math.radians(phi)), 0],
                                                abs=1e-15)
         assert j.axis == [0.0, 1.0, 0.0] and j.spring.stiffness == 20.0
     shaft = next(j for j in spec.joints if j.name == "shaft")
-    assert shaft.type == "prescribed" and shaft.motions_[0].signal.rate == "omega"
+    motion = shaft.motions_[0]
+    assert shaft.type == "prescribed" and motion.axis == [0.0, 0.0, -1.0]          # spin -1: about -z
+    assert (motion.signal.rate, motion.signal.accel, motion.signal.initial) == ("omega", "omega_dot", 0.3)
     # each blade load on its blade body, the shaft axis 0.4 m inboard of the blade's centre of mass
     loads = [ld for ld in spec.loads if ld.type == "rotor_blade"]
     assert [(ld.name, ld.body) for ld in loads] == [(f"main{c}", f"main_blade{k}") for k, c in enumerate("abcd", 1)]
     assert loads[0].root_point == pytest.approx([-0.4, 0, 0]) and loads[0].blade_rotation == []
-    assert loads[0].rotor.blades == 4 and loads[0].collective == "theta"
+    assert loads[0].rotor.blades == 4 and loads[0].rotor.rotation == -1 and loads[0].collective == "theta"
 
 
 @pytest.mark.parametrize("changes,pattern", [

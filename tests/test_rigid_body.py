@@ -22,6 +22,27 @@ def test_torque_free_body_conserves_energy_and_angular_momentum(free_body):
     assert np.ptp(r["base.wx"]) > 0.1
 
 
+def test_force_free_body_has_no_world_acceleration(free_body, rng):
+    """Newton's first law for a tumbling body: with no force (g = 0) the centre of mass does not
+    accelerate in the world, d(R v_B)/dt = R (v̇_B + ω × v_B) = 0, so the body-axis velocity turns
+    at −ω × v_B (the m ω × v term of Newton's equation in body axes); with gravity the world
+    acceleration is g e_z (NED). Five random states, to 1e-12 of |ω||v|."""
+    for _ in range(5):
+        x = free_body.default_state()
+        x[3:7] = rng.standard_normal(4)
+        x[3:7] /= np.linalg.norm(x[3:7])
+        x[7:] = rng.standard_normal(6)
+        v, w = x[7:10], x[10:13]
+        for g in (0.0, 9.80665):
+            xd = free_body.state_derivative(0.0, x, p={"g": g})
+            a_B = xd[7:10] + np.cross(w, v)                    # world acceleration in body axes
+            q0, q1, q2, q3 = x[3:7]
+            R = np.array([[1 - 2 * (q2**2 + q3**2), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
+                          [2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1**2 + q3**2), 2 * (q2 * q3 - q0 * q1)],
+                          [2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1**2 + q2**2)]])
+            np.testing.assert_allclose(R @ a_B, [0.0, 0.0, g], atol=1e-12 * max(np.linalg.norm(w) * np.linalg.norm(v), 1))
+
+
 def test_free_fall_matches_closed_form(free_body):
     """z(t) = z0 + w0 t + g t²/2 and x(t) = x0 + u0 t in NED; RK4 integrates a quadratic exactly."""
     g = 9.80665

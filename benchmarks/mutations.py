@@ -21,6 +21,7 @@ tests once (all must pass; ``--no-baseline`` skips it). Usage::
 
     make mutations                                    # all, table on stdout (markdown)
     python benchmarks/mutations.py -k inflow -k rk4   # a subset, by id substring
+    python benchmarks/mutations.py --area control     # the mutations of one area
     python benchmarks/mutations.py --list             # the table, checked against the source
 
 New physics lands with its mutations: add a row here with the test that catches it.
@@ -227,8 +228,120 @@ TABLE = [
      ("test_linearize.py::test_reduced_attitude_jacobian_equals_differences_through_exponential_map",
       "test_linearize.py::test_euler_angle_outputs_equal_rotation_error_at_level_attitude")),
     # ------------------------------------------------------------------------------ control
+    ("lqr-feedback-sign", "control", "control/lqr.py",
+     "du = -ca.DM(self.K) @ (d - ref)", "du = ca.DM(self.K) @ (d - ref)",
+     "LQR law u = +K δξ instead of −K δξ (positive feedback: A + BK)",
+     ("test_closed_loop.py::test_lqr_closed_loop_eigenvalues_equal_the_design",)),
+    ("lqr-reference-sign", "control", "control/lqr.py",
+     "du = -ca.DM(self.K) @ (d - ref)", "du = -ca.DM(self.K) @ (d + ref)",
+     "LQR tracks −ξ_ref: the error taken as δξ + ξ_ref",
+     ("test_closed_loop.py::test_lqr_tracks_a_position_reference",)),
+    ("mpc-terminal-cost", "control", "control/mpc.py",
+     "self.P if k == N - 1 else self.Q", "self.Q",
+     "MPC terminal cost Q instead of the Riccati solution P (the first move is no longer the LQR's)",
+     ("test_closed_loop.py::test_mpc_equals_discrete_lqr_when_no_bound_is_active",)),
+    ("pid-derivative-filter-gain", "control", "control/pid.py",
+     "- lp.kd / (Tf + T) * (y - y_prev)", "- lp.kd / T * (y - y_prev)",
+     "backward-Euler derivative filter K_d s/(T_f s + 1) with DC gain (T_f + T)/T instead of 1",
+     ("test_closed_loop.py::test_pid_step_response_meets_the_designed_overshoot_and_settling_time",)),
+    ("pid-anti-windup-sign", "control", "control/pid.py",
+     "I_new = I + lp.ki * T * e + T / Tt * (us - v) * lp.sign", "I_new = I + lp.ki * T * e + T / Tt * (v - us) * lp.sign",
+     "back-calculation anti-windup that winds the integrator further up (v − u instead of u − v)",
+     ("test_closed_loop.py::test_pid_back_calculation_limits_windup",)),
+    ("pd-design-damping", "control", "control/pid.py",
+     "return omega**2 / b, 2 * zeta * omega / b", "return omega**2 / b, zeta * omega / b",
+     "PD design K_d = ζω/b instead of 2ζω/b (half the damping)",
+     ("test_closed_loop.py::test_pid_step_response_meets_the_designed_overshoot_and_settling_time",)),
     # ------------------------------------------------------------------------------ estimation
+    ("zoh-input-matrix", "estimation", "estimation/kalman.py",
+     "return E[:n, :n], E[:n, n:]", "return E[:n, :n], B * T",
+     "zero-order-hold input matrix G = B T (Euler) instead of ∫₀ᵀ e^{As} ds B",
+     ("test_estimation.py::test_linear_kf_discretisation_and_update_equal_a_textbook_filter",)),
+    ("kalman-covariance-update-sign", "estimation", "estimation/kalman.py",
+     "P_new = P - K @ PHt.T", "P_new = P + K @ PHt.T",
+     "Kalman covariance update P + K S Kᵀ: a measurement adds uncertainty",
+     ("test_estimation.py::test_linear_kf_discretisation_and_update_equal_a_textbook_filter",)),
+    ("kalman-innovation-sign", "estimation", "estimation/kalman.py",
+     "nu = y - yhat\n", "nu = yhat - y\n",
+     "innovation ŷ − y instead of y − ŷ: every update pushes the estimate away from the measurement",
+     ("test_estimation.py::test_linear_kf_discretisation_and_update_equal_a_textbook_filter",)),
+    ("kf-process-noise-period", "estimation", "estimation/kalman.py",
+     "self.F, self.G = discretize(lin.A, lin.B, self.period)\n        self.Qd = _matrix(Q, self.n, \"Q\") * self.period",
+     "self.F, self.G = discretize(lin.A, lin.B, self.period)\n        self.Qd = _matrix(Q, self.n, \"Q\")",
+     "linear KF process noise Q_d = Q instead of Q T (a continuous intensity taken as a per-step variance)",
+     ("test_estimation.py::test_linear_kf_discretisation_and_update_equal_a_textbook_filter",
+      "test_estimation.py::test_kalman_filter_nees_and_nis_inside_chi_square_bounds_over_50_runs")),
+    ("ekf-transition-transpose", "estimation", "estimation/kalman.py",
+     "return self._propagate(xs, t, u, p), F @ P @ F.T + ca.DM(self.Qd)",
+     "return self._propagate(xs, t, u, p), F.T @ P @ F + ca.DM(self.Qd)",
+     "EKF covariance propagated with the transposed transition Fᵀ P F",
+     ("test_estimation.py::test_ekf_covariance_prediction_is_the_textbook_double_integrator_one",)),
+    ("accelerometer-gravity-sign", "estimation", "estimation/sensors.py",
+     "ca.cross(W, ca.cross(W, r)) - R.T @ ca.vertcat(0, 0, self._g)",
+     "ca.cross(W, ca.cross(W, r)) + R.T @ ca.vertcat(0, 0, self._g)",
+     "accelerometer reads a + g instead of the specific force a − g",
+     ("test_estimation.py::test_imu_readings_equal_rigid_body_kinematics_at_the_mounting_point",)),
+    ("accelerometer-centripetal-sign", "estimation", "estimation/sensors.py",
+     "+ ca.cross(W, ca.cross(W, r)) - R.T", "- ca.cross(W, ca.cross(W, r)) - R.T",
+     "accelerometer off the centre of mass with the centripetal term ω × (ω × r) reversed",
+     ("test_estimation.py::test_imu_readings_equal_rigid_body_kinematics_at_the_mounting_point",)),
+    ("complementary-crossover", "estimation", "estimation/complementary.py",
+     "k = self.crossover * T\n", "k = 0.5 * self.crossover * T\n",
+     "complementary filter blend ω_c T/2: the crossover at half the designed frequency",
+     ("test_estimation.py::test_complementary_filter_steady_error_from_gyro_bias_is_bias_over_crossover",)),
     # ------------------------------------------------------------------------------ flexible bodies
+    ("beam-tip-mass-dropped", "flexible", "mbd/beam_modes.py",
+     "M = mu * L * (P.T * w) @ P + beam.tip_mass * np.outer(Pt, Pt)", "M = mu * L * (P.T * w) @ P + 0 * np.outer(Pt, Pt)",
+     "Ritz mass matrix without the tip point mass m_t w(L)²",
+     ("validation/test_beam_modes.py::test_tip_mass_roots_match_the_frequency_equation",)),
+    ("beam-tip-inertia-slope", "flexible", "mbd/beam_modes.py",
+     "beam.tip_inertia / L ** 2 * np.outer(D1t, D1t)", "beam.tip_inertia / L * np.outer(D1t, D1t)",
+     "tip rotary inertia J_t w'(L)² with the slope's 1/L scaling wrong (J_t/L instead of J_t/L²)",
+     ("validation/test_beam_modes.py::test_tip_rotary_inertia_matches_its_frequency_equation",)),
+    ("centrifugal-stiffening-sign", "flexible", "mbd/beam_modes.py",
+     "K = K + (D1.T * (w * N)) @ D1 / L", "K = K - (D1.T * (w * N)) @ D1 / L",
+     "centrifugal tension softens instead of stiffening (∫N w'² with the wrong sign)",
+     ("validation/test_beam_modes.py::test_rotating_beam_matches_southwell_coefficients_at_low_speed",)),
+    ("centrifugal-hub-offset", "flexible", "mbd/beam_modes.py",
+     "mu * (e * (L - x) + 0.5 * (L ** 2 - x ** 2))", "mu * (e * (L + x) + 0.5 * (L ** 2 - x ** 2))",
+     "axial force of the hub offset μΩ²e(L + x) instead of μΩ²e(L − x)",
+     ("validation/test_beam_modes.py::test_rotating_beam_matches_southwell_coefficients_at_low_speed",)),
+    ("lag-softening-sign", "flexible", "mbd/beam_modes.py",
+     "K = K - beam.spin_rate ** 2 * (mu * L", "K = K + beam.spin_rate ** 2 * (mu * L",
+     "in-plane (lag) bending stiffened by +Ω² instead of softened by −Ω²",
+     ("validation/test_beam_modes.py::test_in_plane_bending_softens_by_omega_squared",)),
+    ("beam-mode-normalisation", "flexible", "mbd/beam_modes.py",
+     "vec = vec / tip ", "vec = vec ",
+     "modes left mass-normalised (φᵀMφ = 1) instead of tip-normalised φ_k(L) = 1 (a modal coordinate is no longer the tip deflection)",
+     ("validation/test_beam_modes.py::test_shapes_are_clamped_and_tip_normalized",
+      "test_flexible_body.py::test_static_tip_load_gives_the_cantilever_deflection")),
+    ("modal-stiffness-half", "flexible", "mbd/modal_integrals.py",
+     "K_ff[col:col + k, col:col + k] = m.beam.bending_stiffness * (c.T * wx) @ c",
+     "K_ff[col:col + k, col:col + k] = 0.5 * m.beam.bending_stiffness * (c.T * wx) @ c",
+     "modal stiffness ½ EI ∫φ''² (the energy's ½ counted twice)",
+     ("test_flexible_body.py::test_static_tip_load_gives_the_cantilever_deflection",)),
+    ("modal-tip-mass-dropped", "flexible", "mbd/modal_integrals.py",
+     "dms = list(0.5 * L * w * mu) + [beam.tip_mass]", "dms = list(0.5 * L * w * mu) + [0.0]",
+     "the tip point mass left out of the modal integrals (S_Φ, M_ff, J0, ...)",
+     ("test_flexible_body.py::test_mass_matrix_is_the_gram_matrix_of_the_deformed_beam",)),
+    ("foreshortening-sign", "flexible", "mbd/bodies.py",
+     "S = S - 0.5 * ca.DM([1, 0, 0]) * ca.bilin(ca.DM(d.G_bar), f, f)",
+     "S = S + 0.5 * ca.DM([1, 0, 0]) * ca.bilin(ca.DM(d.G_bar), f, f)",
+     "a bent beam lengthens: axial foreshortening c = +½ fᵀGf in the first moment (the source of centrifugal stiffening)",
+     ("test_flexible_body.py::test_mass_matrix_is_the_gram_matrix_of_the_deformed_beam",)),
+    ("modal-elastic-force-sign", "flexible", "mbd/bodies.py",
+     "b[6:] = b[6:] + ca.DM(d.K_ff) @ self.f", "b[6:] = b[6:] - ca.DM(d.K_ff) @ self.f",
+     "elastic modal force +K f: the beam pushed away from its undeformed shape",
+     ("test_flexible_body.py::test_static_tip_load_gives_the_cantilever_deflection",)),
+    ("modal-gravity-sign", "flexible", "mbd/bodies.py",
+     "Q = self.M_Rf.T @ gB if self.n_modes else None", "Q = -self.M_Rf.T @ gB if self.n_modes else None",
+     "gravity's generalized force on the modes with the wrong sign (a cantilever sags upwards)",
+     ("test_flexible_body.py::test_cantilever_sags_under_its_own_weight_by_mu_g_L4_over_8EI",)),
+    ("modal-damping-ratio", "flexible", "mbd/modal_integrals.py",
+     "D_ff = np.diag(2.0 * beam.damping.ratio * omegas * np.diag(M_full))",
+     "D_ff = np.diag(beam.damping.ratio * omegas * np.diag(M_full))",
+     "modal damping ζω m instead of 2ζω m (half the damping ratio)",
+     ("test_flexible_body.py::test_modal_damping_gives_the_damping_ratio_of_the_clamped_beam",)),
 ]
 
 MUTATIONS = [Mutation(id, area, SRC + file, old, new, reason, tuple("tests/" + t for t in tests))
@@ -314,6 +427,7 @@ def run_tests(work: Path, tests, timeout: float, tag: str, nice: int = 10, first
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-k", action="append", default=[], help="run the mutations whose id contains this (repeatable)")
+    ap.add_argument("--area", action="append", default=[], help="run the mutations of this area (repeatable)")
     ap.add_argument("--list", action="store_true", help="list the mutations and exit")
     ap.add_argument("--timeout", type=float, default=300.0, help="per-mutation test timeout [s]")
     ap.add_argument("--no-baseline", action="store_true", help="skip the unmutated run of the candidate tests")
@@ -324,7 +438,8 @@ def main(argv=None) -> int:
     if problems:
         print("the mutation table does not apply to the current source:\n  " + "\n  ".join(problems), file=sys.stderr)
         return 2
-    chosen = [mu for mu in MUTATIONS if not args.k or any(k in mu.id for k in args.k)]
+    chosen = [mu for mu in MUTATIONS if (not args.k or any(k in mu.id for k in args.k))
+              and (not args.area or mu.area in args.area)]
     chosen.sort(key=lambda mu: mu.id not in AUDIT)          # the audit's uncaught bugs first
     if args.list:
         for mu in chosen:

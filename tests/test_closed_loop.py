@@ -67,6 +67,25 @@ def test_lqr_closed_loop_eigenvalues_equal_the_design(body, lin, discrete):
     assert np.allclose(np.sort_complex(eig), np.sort_complex(ctrl.poles), atol=1e-8)
 
 
+def test_lqr_tracks_a_position_reference(slider):
+    """The cart ẍ = u/m with Q = diag(q₁, q₂), R = ρ: the continuous Riccati equation solved by hand
+    (P B = b [p₂, p₃], b = 1/m: p₂ = √(q₁ρ)/b, p₃ = √(ρ(2p₂ + q₂))/b) gives K = [√(q₁/ρ),
+    √((2p₂ + q₂)/ρ)]; the implemented law is u = K₁ (r − x) − K₂ ẋ, and the closed loop (a type-1
+    plant) settles on the reference r = 1 m with no steady error."""
+    model, lin = slider
+    m, q1, q2, rho = 2.0, 400.0, 1.0, 0.5
+    ctrl = LQR(lin, Q=[q1, q2], R=rho, period=0.02, references=["rail.position"])
+    p2 = math.sqrt(q1 * rho) * m
+    K = np.array([math.sqrt(q1 / rho), math.sqrt((2 * p2 + q2) / rho)])
+    np.testing.assert_allclose(ctrl.K.ravel(), K, rtol=1e-9)
+    ctrl.bind(model)
+    u = ctrl.step_function()(np.zeros(0), 0.0, model.make_state({"rail.position": 0.2, "rail.position_rate": -0.3}),
+                             [1.0], np.zeros(0))[0]
+    assert float(u) == pytest.approx(K[0] * (1.0 - 0.2) - K[1] * (-0.3), rel=1e-12)
+    run = fly(model, 4.0, controller=ctrl, reference={"rail.position": 1.0}, compiled=False, dt=0.02)
+    assert run["rail.position"][-1] == pytest.approx(1.0, abs=1e-3)
+
+
 def test_mpc_equals_discrete_lqr_when_no_bound_is_active(body, lin):
     """With the Riccati terminal cost the first move of the finite-horizon QP is the discrete LQR's −K e₀."""
     T = 0.05

@@ -229,6 +229,21 @@ def test_kalman_filter_nees_and_nis_inside_chi_square_bounds_over_50_runs(slider
         assert np.mean((avg >= lo) & (avg <= hi)) >= 0.9, (dof, avg)
 
 
+def test_ekf_covariance_prediction_is_the_textbook_double_integrator_one(slider):
+    """EKF predict on the cart ẍ = F/m (T = 0.1 s): its Jacobian A = [[0, 1], [0, 0]] is nilpotent, so
+    the transition is exactly Φ = I + A T = [[1, T], [0, 1]] and P⁺ = Φ P Φᵀ + Q T (Bar-Shalom et al.
+    2001, sec. 10.3), x⁺ = Φ x + [T²/2m, T/m] F; here with a full (correlated) P."""
+    model, _lin = slider
+    T, m, q = 0.1, 2.0, 0.04
+    ekf = ExtendedKalmanFilter(model, _slider_suite(model), period=T, Q=[0.0, q], P0=1.0)
+    P = np.array([[2.0, 0.3], [0.3, 0.5]])
+    x = model.make_state({"rail.position": 0.4, "rail.position_rate": -1.0})
+    x1, P1 = ekf.predict(x, P, [3.0])
+    Phi = np.array([[1.0, T], [0.0, 1.0]])
+    np.testing.assert_allclose(P1, Phi @ P @ Phi.T + np.diag([0.0, q * T]), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(x1, Phi @ [0.4, -1.0] + np.array([T**2 / (2 * m), T / m]) * 3.0, rtol=1e-12)
+
+
 @pytest.mark.parametrize("kind", ["ekf", "ukf"])
 def test_ekf_and_ukf_converge_from_a_wrong_initial_state(body, hover_lin, kind):
     """Start 3 m, 2 m, −2 m off in position, 0.4 rad off in heading, 0.5 m/s off in speed; after 4 s

@@ -277,3 +277,50 @@ def test_flexible_body_attached_off_its_root_is_an_error():
     data["joints"][1]["child_point"] = [0.01, 0, 0]
     with pytest.raises(BuildError, match="clamped root"):
         rotorlab.build_model(spec_from_dict(data))
+
+
+def _clamped_beam(n_modes: int, gravity: float, **beam):
+    return rotorlab.build_model(spec_from_dict({
+        "name": "clamped-beam", "gravity": gravity,
+        "bodies": [{"name": "beam", "beam": {"length": 0.25, "mass_per_length": 0.1, "bending_stiffness_z": 0.9,
+                                             "modes_z": n_modes, "foreshortening": False, **beam}}],
+        "joints": [{"name": "clamp", "type": "fixed", "parent": "world", "child": "beam"}]}))
+
+
+def test_cantilever_sags_under_its_own_weight_by_mu_g_L4_over_8EI():
+    """A horizontal cantilever under its weight q = μ g (NED: gravity along +z, the sag is +z):
+    w(L) = q L⁴/(8 EI) (Euler-Bernoulli, uniform load). Static modal solution K f = Q_g from the
+    engine's reduced forces at f = 0 (Q_g) and their finite-difference slope (K); modes are
+    tip-normalized, so w(L) = Σ f_k. A distributed load converges fast: measured error −9.1e-4
+    with 2 modes, −4.2e-5 with 4; asserted 2e-3 and 1e-4."""
+    L, mu, EI, g = 0.25, 0.1, 0.9, 9.80665
+    errors = []
+    for n in (2, 4):
+        model = _clamped_beam(n, g)
+        x = model.default_state()
+        fn = model.functions["reduced"]
+        f0 = np.array(fn(0, x, model.inputs(), model.parameters())[1]).ravel()
+        K = np.zeros((n, n))
+        for k in range(n):
+            xk = x.copy()
+            xk[k] = 1e-3
+            K[:, k] = -(np.array(fn(0, xk, model.inputs(), model.parameters())[1]).ravel() - f0) / 1e-3
+        errors.append(np.linalg.solve(K, f0).sum() / (mu * g * L ** 4 / (8 * EI)) - 1)
+    assert abs(errors[0]) < 2e-3 and abs(errors[1]) < 1e-4, errors
+
+
+def test_modal_damping_gives_the_damping_ratio_of_the_clamped_beam():
+    """damping {type: modal, ratio: ζ}: the linearized clamped beam's eigenvalues are
+    −ζω_n ± iω_n√(1 − ζ²) with ω_n = (β_n L)² √(EI/(μL⁴)), β₁L = 1.875104, β₂L = 4.694091 (roots of
+    1 + cos βL cosh βL = 0): |λ| is ω_n to 1e-6 (measured 7e-8, the precision of the printed roots) and
+    the damping ratio −Re λ/|λ| is ζ to 1e-9 (measured 4e-11)."""
+    from rotorlab.analysis import linearize
+
+    zeta, L, mu, EI = 0.05, 0.25, 0.1, 0.9
+    model = _clamped_beam(2, 0.0, damping={"type": "modal", "ratio": zeta})
+    lam = np.linalg.eigvals(np.asarray(linearize(model, model.default_state()).A))
+    lam = lam[lam.imag > 0]
+    lam = lam[np.argsort(np.abs(lam))]
+    omega = np.array([1.875104, 4.694091]) ** 2 * np.sqrt(EI / (mu * L ** 4))
+    np.testing.assert_allclose(np.abs(lam), omega, rtol=1e-6)
+    np.testing.assert_allclose(-lam.real / np.abs(lam), zeta, rtol=1e-9)

@@ -125,7 +125,6 @@ def test_blade_loading_is_plausible(preset, hover):
     T_l = MASS * G_MARS - T_u
     q = rho * area * tip**2
     ct_sigma = {"upper": T_u / q / sigma, "lower": T_l / q / sigma, "mean": MASS * G_MARS / 2 / q / sigma}
-    assert ct_sigma["mean"] == pytest.approx(0.0547, abs=5e-4)  # regression guard: pinned from the model's own output (no independent estimate)
     assert 0.2 < 6 * ct_sigma["mean"] < 0.9
     assert ct_sigma["lower"] < ct_sigma["mean"] < ct_sigma["upper"]
 
@@ -173,7 +172,6 @@ def test_pair_induced_power_against_momentum_theory(induced):
     (no interference) and the ideal 1.2657, and (a) is above (b)."""
     kint_model = induced["P"] / induced["P_isolated"]
     assert 1.0 < kint_model < coaxial_interference(torque_balanced=True)["kint"]
-    assert kint_model == pytest.approx(1.265, abs=0.005)  # regression guard: pinned from the model's own output (no independent estimate)
     assert induced["P_coaxial"] < induced["P_single"]
 
 
@@ -184,18 +182,10 @@ def test_pair_induced_power_within_5_percent_of_ideal_coaxial_momentum_theory(in
     assert induced["P"] == pytest.approx(induced["P_coaxial"], rel=0.05)
 
 
-def test_single_stream_tube_with_the_preset_blade_violates_the_energy_bound():
-    """Why the preset keeps ``lower_inflow: two_zone`` (docs/mars-helicopter.md). With
-    ``single_stream_tube`` the lower rotor's induced velocity comes from ideal coaxial theory,
-    whose momentum/energy balance assumes uniform disc loading (the part in the wake, a_w = r_c² = ½
-    of the disc, carrying a_w of T_l; with the preset's r_c = 0.9272, a_w = 0.860). The preset's blade
-    (linear twist −0.2 rad) carries less than that inside the wake: at the zero-drag trim the inner
-    part carries 68 % of T_l (measured 0.681). The blade-element induced power P = Ω(Q_u + Q_l) then
-    falls below T²/(2 ṁ_l), the least kinetic-energy flux that can carry the momentum flux T with the
-    mass flow ṁ_l = ρA(v_u + v_l) through the lower disc (Cauchy-Schwarz on the far wake): measured
-    P = 72.93 W against 93.32 W (θ_u = 0.1638, θ_l = 0.1882 rad, T_u/T_l = 1.166, κ_model = 1.108;
-    with r_c = 1/√2 it was 39.88 W against 86.02 W, inner share −0.162). two_zone balances momentum and energy in each
-    zone with the zone's own BET loading, so its power is consistent with its flow (P_zone = T_zone V_zone)."""
+@pytest.fixture(scope="module")
+def single_stream_tube():
+    """The zero-drag hover trim with ``lower_inflow: single_stream_tube``: the wake contraction r_c,
+    the inner share of the lower rotor's thrust, the induced power P and the energy bound T²/(2 ṁ_l)."""
     model = variant(zero_drag=True, lower_inflow="single_stream_tube")
     res = hover_trim(model)
     assert res.residual_norm < 1e-8
@@ -218,15 +208,28 @@ def test_single_stream_tube_with_the_preset_blade_violates_the_energy_bound():
     dT = [sa * w * ((res.values["theta_lower"] + lo.twist_at(r)) * r * r - r * (lam_l + eps * g))
           for r, w, g in zip(rs, ws, inside)]
     inner_share = sum(d * g for d, g in zip(dT, inside)) / sum(dT)
-    assert rc == pytest.approx(0.9272, abs=1e-4)
-    assert inner_share == pytest.approx(0.681, abs=0.01)
-    assert inner_share < rc**2
     mdot = rho * area * tip * (lam_u + lam_l)
-    bound = (MASS * G_MARS) ** 2 / (2 * mdot)
-    assert bound == pytest.approx(93.32, rel=2e-3)
-    assert P == pytest.approx(72.93, rel=2e-3)
-    assert P < 0.8 * bound
-    assert P / ((T_u**1.5 + T_l**1.5) / math.sqrt(2 * rho * area)) == pytest.approx(1.108, abs=0.005)
+    return {"rc": rc, "zeta": load.spacing / up.radius, "inner_share": inner_share, "P": P,
+            "bound": (MASS * G_MARS) ** 2 / (2 * mdot), "kint": P / ((T_u**1.5 + T_l**1.5) / math.sqrt(2 * rho * area))}
+
+
+def test_single_stream_tube_with_the_preset_blade_violates_the_energy_bound(single_stream_tube):
+    """Why the preset keeps ``lower_inflow: two_zone`` (docs/mars-helicopter.md). With
+    ``single_stream_tube`` the lower rotor's induced velocity comes from ideal coaxial theory,
+    whose momentum/energy balance assumes uniform disc loading (the part in the wake, a_w = r_c² = ½
+    of the disc, carrying a_w of T_l; with the preset's r_c = 0.9272, a_w = 0.860). The preset's blade
+    (linear twist −0.2 rad) carries less than that inside the wake: at the zero-drag trim the inner
+    part carries 68 % of T_l (measured 0.681). The blade-element induced power P = Ω(Q_u + Q_l) then
+    falls below T²/(2 ṁ_l), the least kinetic-energy flux that can carry the momentum flux T with the
+    mass flow ṁ_l = ρA(v_u + v_l) through the lower disc (Cauchy-Schwarz on the far wake): measured
+    P = 72.93 W against 93.32 W (θ_u = 0.1638, θ_l = 0.1882 rad, T_u/T_l = 1.166, κ_model = 1.108;
+    with r_c = 1/√2 it was 39.88 W against 86.02 W, inner share −0.162). two_zone balances momentum and energy in each
+    zone with the zone's own BET loading, so its power is consistent with its flow (P_zone = T_zone V_zone)."""
+    s = single_stream_tube
+    zeta = s["zeta"]
+    assert s["rc"] == pytest.approx((1 + zeta / math.sqrt(zeta**2 + 1)) ** -0.5, rel=1e-12)   # actuator disc
+    assert s["inner_share"] < s["rc"] ** 2
+    assert s["P"] < 0.8 * s["bound"]
 
 
 # ---------------------------------------------------------------------------------- modes
@@ -241,7 +244,10 @@ def test_hover_modes(lin):
     asymmetry as the upper wake's edge, at r_c = 0.927, moves over its outer blades); the roll–pitch
     cross terms of the imperfectly cancelling pair split the two equal axes. (With r_c = 1/√2:
     −0.0019; −0.150, −0.184 coupled 50/50; −2.05; 0.131 ± 0.399j unstable and −0.063 ± 0.440j
-    stable; one axis 0.034 ± 0.408j.)"""
+    stable; one axis 0.034 ± 0.408j.) Asserted here: the structure (neutral modes, subsidences with
+    their dominant states, two unstable oscillations of the horizontal motion, lateral = longitudinal
+    for one axis alone) and the textbook hover cubic for one axis; the measured numbers are pinned in
+    test_regression_guard_hover_eigenvalues."""
     table = modes(lin)
     names = list(lin.state_names)
     eigenvalues, eigenvectors = np.linalg.eig(np.asarray(lin.A))
@@ -256,19 +262,14 @@ def test_hover_modes(lin):
     real = sorted(m.eigenvalue.real for m in table if not m.pair and abs(m.eigenvalue) >= 1e-9)
     altitude, heave_yaw = real[-1], real[-3:-1]
     assert -0.01 < altitude < 0
-    assert heave_yaw == pytest.approx([-0.1621, -0.1246], abs=2e-3)
     assert all(subspace_share(lam, AXIAL) > 0.999 for lam in [altitude, *heave_yaw])
     pairs = sorted((m for m in table if m.pair), key=lambda m: m.eigenvalue.real)
     rate = [m for m in pairs if m.eigenvalue.real < -1.0]
     oscillations = [m for m in pairs if m.eigenvalue.real > -1.0]
-    assert len(rate) == 1 and rate[0].eigenvalue.real == pytest.approx(-2.30, abs=0.02)
-    assert rate[0].damping_ratio > 0.99
+    assert len(rate) == 1 and rate[0].damping_ratio > 0.99
     assert len(oscillations) == 2
     slower, faster = oscillations
     assert slower.stability == faster.stability == "unstable"
-    assert abs(slower.eigenvalue - (0.1174 + 0.7955j)) < 2e-3 or abs(slower.eigenvalue - (0.1174 - 0.7955j)) < 2e-3
-    # regression guard: pinned from the model's own output (no independent estimate)
-    assert abs(faster.eigenvalue - (0.1479 + 0.7794j)) < 2e-3 or abs(faster.eigenvalue - (0.1479 - 0.7794j)) < 2e-3
     for m in [*rate, *oscillations]:
         assert subspace_share(m.eigenvalue, HORIZONTAL) > 0.999
     # dominant states by participation factors (unit-independent): z alone in the altitude root,
@@ -289,8 +290,16 @@ def test_hover_modes(lin):
     assert A[names.index("base.wx"), names.index("base.vy")] < 0        # right roll down with sideslip
     lam_lon = np.linalg.eigvals(A[np.ix_(lon, lon)])
     assert np.sort_complex(lam_lon) == pytest.approx(np.sort_complex(np.linalg.eigvals(A[np.ix_(lat, lat)])), abs=1e-9)
-    assert max(lam_lon.real) == pytest.approx(0.133, abs=0.005)  # regression guard: pinned from the model's own output (no independent estimate)
-    assert max(abs(lam_lon.imag)) == pytest.approx(0.787, abs=0.005)
+    # Padfield (Helicopter Flight Dynamics, 2nd ed., 2007, sec. 4.3.1): with X_q and the heave
+    # coupling neglected, the hover pitch dynamics are the cubic s³ − (X_u + M_q) s² + X_u M_q s + g M_u
+    # = 0 (one real root near M_q, the unstable oscillation from M_u > 0); the one-axis eigenvalues
+    # are its roots to 1e-3 1/s (measured 2.3e-4: X_q = 0.0017 m/s per rad/s)
+    X_u, M_u, M_q = (A[names.index(r), names.index(c)] for r, c in
+                     (("base.vx", "base.vx"), ("base.wy", "base.vx"), ("base.wy", "base.wy")))
+    assert A[names.index("base.vx"), names.index("base.dtheta_y")] == pytest.approx(-G_MARS, rel=1e-9)
+    cubic = np.roots([1.0, -(X_u + M_q), X_u * M_q, G_MARS * M_u])
+    nonzero = lam_lon[np.abs(lam_lon) > 1e-9]
+    assert np.sort_complex(nonzero) == pytest.approx(np.sort_complex(cubic), abs=1e-3)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
@@ -398,3 +407,52 @@ def test_short_flight_from_trim_follows_the_linear_modes(preset, hover, lin):
     x0[preset.state_names.index("base.vx")] -= gust / 2
     half = preset.simulate(2.0, x0=x0, inputs=inputs, compiled=False)
     assert nonlinear["base.vz"] / half["base.vz"][-1] == pytest.approx(4.0, rel=0.05)
+
+
+# --------------------------------------------------------------------- regression guards
+# Numbers measured from the model's own output and pinned (docs/testing.md): a change means "look",
+# not necessarily "bug". The physics tests above check what has an independent estimate.
+@pytest.mark.regression_guard
+def test_regression_guard_blade_loading(preset, hover):
+    """Mean C_T/σ of the pair at the 5 m hover (measured 0.0547)."""
+    rho, area = hub_density(preset, hover)
+    load = preset.spec.loads[0]
+    tip = load.upper.radius * preset.spec.parameters[0].value
+    assert MASS * G_MARS / 2 / (rho * area * tip**2) / load.upper.solidity == pytest.approx(0.0547, abs=5e-4)
+
+
+@pytest.mark.regression_guard
+def test_regression_guard_pair_interference_factor(induced):
+    """The model's interference factor P / ((T_u^1.5 + T_l^1.5)/√(2ρA)) (measured 1.265; bounded by 1 and
+    the ideal 1.2657 in test_pair_induced_power_against_momentum_theory)."""
+    assert induced["P"] / induced["P_isolated"] == pytest.approx(1.265, abs=0.005)
+
+
+@pytest.mark.regression_guard
+def test_regression_guard_single_stream_tube_numbers(single_stream_tube):
+    s = single_stream_tube
+    assert s["rc"] == pytest.approx(0.9272, abs=1e-4)
+    assert s["inner_share"] == pytest.approx(0.681, abs=0.01)
+    assert s["bound"] == pytest.approx(93.32, rel=2e-3)
+    assert s["P"] == pytest.approx(72.93, rel=2e-3)
+    assert s["kint"] == pytest.approx(1.108, abs=0.005)
+
+
+@pytest.mark.regression_guard
+def test_regression_guard_hover_eigenvalues(lin):
+    """The hover eigenvalues of test_hover_modes [1/s]: heave and yaw subsidence, the roll/pitch rate
+    subsidence, the two hover oscillations, and one axis alone."""
+    table = modes(lin)
+    real = sorted(m.eigenvalue.real for m in table if not m.pair and abs(m.eigenvalue) >= 1e-9)
+    assert real[-3:-1] == pytest.approx([-0.1621, -0.1246], abs=2e-3)
+    pairs = sorted((m for m in table if m.pair), key=lambda m: m.eigenvalue.real)
+    rate = [m for m in pairs if m.eigenvalue.real < -1.0]
+    slower, faster = (m for m in pairs if m.eigenvalue.real > -1.0)
+    assert rate[0].eigenvalue.real == pytest.approx(-2.30, abs=0.02)
+    assert abs(slower.eigenvalue - (0.1174 + 0.7955j)) < 2e-3 or abs(slower.eigenvalue - (0.1174 - 0.7955j)) < 2e-3
+    assert abs(faster.eigenvalue - (0.1479 + 0.7794j)) < 2e-3 or abs(faster.eigenvalue - (0.1479 - 0.7794j)) < 2e-3
+    names = list(lin.state_names)
+    lon = [names.index(s) for s in ("base.x", "base.dtheta_y", "base.vx", "base.wy")]
+    lam_lon = np.linalg.eigvals(np.asarray(lin.A)[np.ix_(lon, lon)])
+    assert max(lam_lon.real) == pytest.approx(0.133, abs=0.005)
+    assert max(abs(lam_lon.imag)) == pytest.approx(0.787, abs=0.005)

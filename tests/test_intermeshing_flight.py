@@ -198,14 +198,16 @@ def test_rate_feedback_gains_follow_K_equals_A_minus_lambda_over_B(disc, disc_ho
         assert design.damping[k] == a and design.control[k] == b
         assert design.gains[k] == pytest.approx((a - POLE) / b, rel=1e-14)
         assert design.gains[k] > 0                       # δ' = δ − K ω opposes the rate: more damping
-    # measured open-loop rate derivatives (1/s): L_p, M_q, N_r of the disc hover (closed-form rotors;
-    # with the 12 x 8 quadrature −17.748, −4.997, −0.529: tests/test_intermeshing_quadrotor.py)
-    assert design.damping["K_pr"] == pytest.approx(-17.625, abs=0.001)  # regression guard: pinned from the model's own output (no independent estimate)
-    assert design.damping["K_pp"] == pytest.approx(-4.9775, abs=0.001)
-    assert design.damping["K_py"] == pytest.approx(-0.5291, abs=0.001)
+    # the measured open-loop rate derivatives are pinned in test_regression_guard_rate_derivatives
 
 
-def test_closed_loop_rate_modes_sit_at_the_designed_pole(disc, disc_hover, design):
+@pytest.fixture(scope="module")
+def open_loop_eigenvalues(disc, disc_hover, design):
+    op = disc_hover.operating_point
+    return linearize(disc, op.x0, op.u0, p={k: 0.0 for k in design.gains}, t=op.t).eigenvalues()
+
+
+def test_closed_loop_rate_modes_sit_at_the_designed_pole(disc, disc_hover, design, open_loop_eigenvalues):
     """Single-axis: A_cl[ω, ω] = λ_d exactly (the layout decouples the channels); the full closed
     loop's eigenvalues include three within 0.1 1/s (0.5 %) of λ_d; the open loop has none near it."""
     op = disc_hover.operating_point
@@ -214,13 +216,14 @@ def test_closed_loop_rate_modes_sit_at_the_designed_pole(disc, disc_hover, desig
         i = closed.state_index(state)
         assert closed.A[i, i] == pytest.approx(POLE, abs=1e-9)
     ev_closed = closed.eigenvalues()
-    ev_open = linearize(disc, op.x0, op.u0, p={k: 0.0 for k in design.gains}, t=op.t).eigenvalues()
+    ev_open = open_loop_eigenvalues
     near = ev_closed[np.abs(ev_closed - POLE) < 0.1]
     assert len(near) == 3 and np.all(np.abs(near.imag) < 1e-9)
     assert not np.any(np.abs(ev_open - POLE) < 2.0)
-    # the open-loop hover oscillation is unstable (Re λ = +0.038 1/s, the reason the paper needs
-    # the feedback); the rate feedback makes every non-neutral mode stable
-    assert ev_open.real.max() == pytest.approx(0.038, abs=0.002)  # regression guard: pinned from the model's own output (no independent estimate)
+    # the open-loop hover oscillation is unstable (measured Re λ = +0.038 1/s, pinned in
+    # test_regression_guard_open_loop_hover_oscillation; the reason the paper needs the feedback);
+    # the rate feedback makes every non-neutral mode stable
+    assert ev_open.real.max() > 0
     assert ev_closed[np.abs(ev_closed) > 1e-9].real.max() < -0.01
 
 
@@ -364,6 +367,15 @@ def test_example_script_runs_in_its_short_form(tmp_path, design):
     assert example.main(["--out", str(tmp_path), "--modes", "blade", "--duration", "2.5", "--no-compile"]) == 0
     summary = json.loads((tmp_path / "intermeshing-summary.json").read_text())
     assert summary["design"]["gains"] == pytest.approx(design.gains, rel=1e-9)
+    # hover collective of an untwisted blade with root cut-out r₀ (BET with uniform inflow and momentum
+    # theory, e.g. Leishman, Principles of Helicopter Aerodynamics, 2nd ed., sec. 3.3):
+    # θ = 3 (2 C_T/(σa) + λ (1 − r₀²)/2)/(1 − r₀³), λ = √(C_T/2), T = W/(4 cos 12°): 0.12351 rad,
+    # the blade model's 0.123413 to −0.08 % (asserted 0.5 %)
+    R, r0, sigma, a = 0.41, 0.15, 2 * 0.05 / (math.pi * 0.41), 5.7
+    c_t = 6.4 * 9.80665 / (4 * math.cos(math.radians(12.0))) / (1.225 * math.pi * R**2 * (188.49556 * R) ** 2)
+    theta_hand = 3 * (2 * c_t / (sigma * a) + math.sqrt(c_t / 2) * (1 - r0**2) / 2) / (1 - r0**3)
+    assert summary["trim_blade"]["collective_rad"] == pytest.approx([theta_hand] * 4, rel=5e-3)
+    # regression guard: pinned from the model's own output
     assert summary["trim_blade"]["collective_rad"] == pytest.approx([0.123413] * 4, abs=1e-6)
     assert summary["gust_blade_ratio_off_on"]["q"] > 2.0
     # the disc's hover coning is the Lock-number closed form γ(θ/8 − λ/6)/ν² (0.23 % measured):
@@ -377,3 +389,22 @@ def test_example_script_runs_in_its_short_form(tmp_path, design):
         assert abs(b1c) < 1e-12 and abs(b1s) < 1e-12
     for name in ("intermeshing-sticks-blade.png", "intermeshing-gust-blade.png", "intermeshing-gust-blade-fb-off.nc"):
         assert (tmp_path / name).stat().st_size > 0
+
+
+# --------------------------------------------------------------------- regression guards
+# Numbers measured from the model's own output and pinned (docs/testing.md): a change means "look",
+# not necessarily "bug".
+@pytest.mark.regression_guard
+def test_regression_guard_rate_derivatives(design):
+    """Open-loop rate derivatives L_p, M_q, N_r of the disc hover [1/s] (closed-form rotors; with the
+    12 × 8 quadrature −17.748, −4.997, −0.529: tests/test_intermeshing_quadrotor.py)."""
+    assert design.damping["K_pr"] == pytest.approx(-17.625, abs=0.001)
+    assert design.damping["K_pp"] == pytest.approx(-4.9775, abs=0.001)
+    assert design.damping["K_py"] == pytest.approx(-0.5291, abs=0.001)
+
+
+@pytest.mark.regression_guard
+def test_regression_guard_open_loop_hover_oscillation(open_loop_eigenvalues):
+    """The disc model's unstable open-loop hover oscillation, Re λ = +0.038 1/s (the blade model's
+    Floquet exponent 0.039 is checked against it in test_the_disc_designed_gains_stabilise_...)."""
+    assert open_loop_eigenvalues.real.max() == pytest.approx(0.038, abs=0.002)

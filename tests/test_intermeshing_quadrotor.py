@@ -419,6 +419,7 @@ def quadrature_disc_spec():
 
 
 @pytest.mark.equivalence
+@pytest.mark.regression_guard           # besides comparing the two paths, it pins their measured numbers
 def test_closed_form_and_quadrature_disc_rotors_agree(disc, hover_disc):
     """The preset's closed-form disc loads (second-order small-angle theory) against the same rotors
     by quadrature, measured (docs/intermeshing-quadrotor.md, "Disc mode"): hover collective

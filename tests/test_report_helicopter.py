@@ -253,9 +253,8 @@ def test_pipeline_verdicts_unstable_and_controllable(pipeline):
     [1/s]; rank ctrb(A, B) = 12 (PBH at every eigenvalue agrees)."""
     eig = pipeline.eigenvalues
     assert not pipeline.stable and pipeline.stability_verdict == "The system is unstable."
-    assert pipeline.max_real_part == pytest.approx(0.023389, abs=1e-6)  # regression guard: pinned from the model's own output (no independent estimate)
+    assert pipeline.max_real_part > 0          # the measured roots: test_regression_guard_report_pipeline_eigenvalues
     assert np.sum(np.abs(eig) < 1e-12) == 4
-    assert np.min(np.abs(eig - (0.0068863 + 0.0155j))) < 1e-4
     assert pipeline.controllability_rank == 12 and pipeline.controllable and pipeline.pbh_min_rank == 12
     assert pipeline.controllability_verdict == "The system is controllable."
     # the rotational block (rows/columns p, q, r) alone carries the unstable roots
@@ -285,3 +284,13 @@ def test_pipeline_simulation_follows_the_report_equations_then_diverges_at_173_s
     for key in ("simulation", "states_plot", "trajectory_plot", "summary", "states_before_divergence_plot"):
         assert pipeline.files[key].is_file()
     assert pipeline.summary()["simulation"]["success"] is False
+
+
+# --------------------------------------------------------------------- regression guards
+# Numbers measured from the model's own output and pinned (docs/testing.md): a change means "look",
+# not necessarily "bug".
+@pytest.mark.regression_guard
+def test_regression_guard_report_pipeline_eigenvalues(pipeline):
+    """The report model's unstable rotational roots, Re λ = 0.023389 and 0.0068863 ± 0.0155j [1/s]."""
+    assert pipeline.max_real_part == pytest.approx(0.023389, abs=1e-6)
+    assert np.min(np.abs(pipeline.eigenvalues - (0.0068863 + 0.0155j))) < 1e-4

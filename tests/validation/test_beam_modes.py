@@ -49,17 +49,20 @@ def test_tip_mass_roots_match_the_frequency_equation(row):
 def test_tip_rotary_inertia_matches_its_frequency_equation():
     """A tip body with mass M and rotary inertia J: roots of the determinant of the clamped-free
     boundary conditions (from the variation of the Rayleigh quotient), solved here
-    independently by bisection (Blevins 1979, Table 8-1's derivation with both tip terms)."""
-    L, EI, mu, M, J = 1.0, 1.0, 1.0, 0.5, 0.05
+    independently by bisection (Blevins 1979, Table 8-1's derivation with both tip terms). The beam
+    is not of unit length (M/(μL) = 0.5, J/(μL³) = 0.05), so that the powers of L in the tip terms count."""
+    L, EI, mu = 0.6, 1.3, 0.8
+    M, J = 0.5 * mu * L, 0.05 * mu * L ** 3
 
     def det(b):
         # w = A(cosh − cos) + B(sinh − sin); natural conditions at x = L: EI w'' = J ω² w', EI w''' = −M ω² w
         ch, sh, c, s = np.cosh(b), np.sinh(b), np.cos(b), np.sin(b)
+        beta = b / L                                 # w(x) in β x
         w2 = b ** 4 * EI / (mu * L ** 4)             # ω²
         W = np.array([ch - c, sh - s])               # w(L)
-        W1 = b * np.array([sh + s, ch - c])          # w'(L)
-        W2 = b ** 2 * np.array([ch + c, sh + s])     # w''(L)
-        W3 = b ** 3 * np.array([sh - s, ch + c])     # w'''(L)
+        W1 = beta * np.array([sh + s, ch - c])       # w'(L)
+        W2 = beta ** 2 * np.array([ch + c, sh + s])  # w''(L)
+        W3 = beta ** 3 * np.array([sh - s, ch + c])  # w'''(L)
         a = EI * W2 - J * w2 * W1
         d = EI * W3 + M * w2 * W
         return a[0] * d[1] - a[1] * d[0]

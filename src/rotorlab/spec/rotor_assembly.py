@@ -402,7 +402,7 @@ def _expand_one(rotor: RotorAssemblySpec) -> tuple[list[dict], list[dict], list[
         return bodies, joints, loads
     if rotor.mass is not None and rotor.inertia is not None:
         mass, inertia, center = rotor.mass, _inertia_dict(rotor.inertia), [0.0, 0.0, 0.0]
-        if rotor.blade is not None:
+        if rotor.blade is not None and rotor.blades == 1:       # 2 or more equal blades: centre on the shaft
             center = rotor_mass_properties(rotor).center
     else:
         props = rotor_mass_properties(rotor)

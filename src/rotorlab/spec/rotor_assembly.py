@@ -18,7 +18,7 @@ following blades ahead of it in the direction of rotation), normalised to (−18
 Names (deterministic, from the rotor's ``name`` n): the rotor (teetering, rigid) or hub (articulated)
 body ``n``; the hub joint ``hub.joint`` (default ``n_hub``) with coordinates ``azimuth`` (and ``flap``
 for a teetering hub); the articulated blade bodies ``n_blade<k>`` on joints ``n_hinge<k>`` with the
-coordinate ``flap``; the blade loads ``n<letter>`` (``n a``, ``n b``, ... without the space: blade A, B, ...).
+coordinate ``flap``; the blade loads ``na``, ``nb``, ... (blade A, B, ...; e.g. ``rotor1a``).
 
 Mass properties (unless ``mass``/``inertia`` are given, which replace them): each blade is a uniform
 slender plate of mass per length μ from ``blade.start`` R to R (chord c(r) wide, mass centred on the
@@ -51,7 +51,8 @@ from .rotor_loads import InflowDistribution
 from .scalars import NAME_PATTERN, Scalar, Vec3
 
 __all__ = ["HubSpec", "BladeMassSpec", "RotorAssemblySpec", "MassProperties", "expand_rotors",
-           "rotor_mass_properties", "blade_mass_properties", "blade_azimuths", "blade_letter", "assembly_names"]
+           "rotor_mass_properties", "blade_mass_properties", "blade_azimuths", "blade_letter", "assembly_names",
+           "locate_in_rotors"]
 
 _STRICT = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 

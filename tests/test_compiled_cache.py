@@ -177,3 +177,25 @@ def test_the_cache_bound_is_read_from_the_environment(monkeypatch):
     assert compiled.cache_limit_bytes() == 12_500_000
     monkeypatch.delenv("ROTORLAB_CACHE_MAX_MB")
     assert compiled.cache_limit_bytes() == compiled.DEFAULT_CACHE_MAX_MB * 1e6
+
+
+def test_the_compile_time_policy_and_the_compile_log(cache, gcc_calls, monkeypatch, tmp_path):
+    """``$ROTORLAB_OPTIMIZE=compile-time`` (the test suite's setting) compiles at -O1/-O0, keyed apart
+    from the speed build; ``$ROTORLAB_COMPILE_LOG`` gets one line per compile; a bad value warns."""
+    log = tmp_path / "compiles.tsv"
+    monkeypatch.setenv("ROTORLAB_COMPILE_LOG", str(log))
+    monkeypatch.setenv("ROTORLAB_OPTIMIZE", "speed")
+    assert compiled.optimisation_flags(300_000)[0] == "-O3" and compiled.optimisation_flags(3_000_000) == ("-O0",)
+    monkeypatch.setenv("ROTORLAB_OPTIMIZE", "compile-time")
+    assert compiled.optimisation_flags(200_000) == ("-O1",) and compiled.optimisation_flags(300_000) == ("-O0",)
+    fast = fresh_model().simulate(0.3, dt=1e-3)
+    monkeypatch.setenv("ROTORLAB_OPTIMIZE", "speed")
+    quick = fresh_model().simulate(0.3, dt=1e-3)
+    assert len(gcc_calls) == 2 and len(libraries(cache)) == 2          # two builds, two cache entries
+    np.testing.assert_allclose(fast.states, quick.states, rtol=0, atol=1e-12)
+    lines = [ln.split("\t") for ln in log.read_text().splitlines()]
+    assert [ln[2].split()[0] for ln in lines] == ["-O1", "-O3"] and all(float(ln[3]) > 0 for ln in lines)
+    monkeypatch.setenv("ROTORLAB_OPTIMIZE", "fastest")
+    compiled._warned.clear()
+    with pytest.warns(RotorlabWarning, match="ROTORLAB_OPTIMIZE='fastest'"):
+        assert compiled.optimisation_flags(300_000)[0] == "-O3"

@@ -45,12 +45,20 @@ _COMMON = ["-fPIC", "-shared", "-fno-math-errno"]
 # (0.3 MB of C) compiles in ~2 s at -O3; a flapping single-rotor helicopter (5 MB) takes ~5 min
 # at -O3, 36 s at -O1 and 8 s at -O0, running only ~20 % slower at -O0 than at -O1.
 _LEVELS = ((1_000_000, ("-O3", "-march=native")), (2_500_000, ("-O1",)))
+# ``$ROTORLAB_OPTIMIZE=compile-time``: for short runs (the test suite), where gcc's time dominates
+_LEVELS_COMPILE_TIME = ((250_000, ("-O1",)),)
+OPTIMIZE_CHOICES = ("speed", "compile-time")
 
 
 def optimisation_flags(source_bytes: int) -> tuple[str, ...]:
     """gcc optimisation flags for a generated source of this size (-march=native measured 1.5x
-    faster on the rotor demo's RK4 loop; the CPU model is part of the cache key)."""
-    for limit, flags in _LEVELS:
+    faster on the rotor demo's RK4 loop; the CPU model is part of the cache key). With
+    ``$ROTORLAB_OPTIMIZE=compile-time``, -O1 up to 0.25 MB of C and -O0 above it."""
+    policy = os.environ.get("ROTORLAB_OPTIMIZE", "speed") or "speed"
+    if policy not in OPTIMIZE_CHOICES:
+        _warn_once(f"ROTORLAB_OPTIMIZE={policy!r} is not one of {', '.join(OPTIMIZE_CHOICES)}; using speed")
+        policy = "speed"
+    for limit, flags in (_LEVELS if policy == "speed" else _LEVELS_COMPILE_TIME):
         if source_bytes <= limit:
             return flags
     return ("-O0",)
@@ -244,6 +252,19 @@ def compile_function(fn: ca.Function, name: str | None = None, label: str | None
     return _build(cc, flags, source, fn.name(), lib, label or name)
 
 
+def _log_compile(label: str, source_bytes: int, flags: list[str], seconds: float) -> None:
+    """With ``$ROTORLAB_COMPILE_LOG`` set, append a tab-separated line (label, bytes of C, flags,
+    seconds, process id) per compile: where the gcc time of a run (a test suite) goes."""
+    path = os.environ.get("ROTORLAB_COMPILE_LOG")
+    if not path:
+        return
+    try:
+        with open(path, "a", encoding="utf-8") as fh:        # one short line per write: appends stay whole
+            fh.write(f"{label}\t{source_bytes}\t{' '.join(flags)}\t{seconds:.2f}\t{os.getpid()}\n")
+    except OSError:
+        pass
+
+
 def _build(cc: str, flags: list[str], source: str, fn_name: str, lib: Path, label: str) -> ca.Function | None:
     """Compile ``source`` into ``lib`` (a temporary name, then an atomic rename; its checksum next to
     it), evict old libraries, load it. None, with one warning, if that fails."""
@@ -272,7 +293,9 @@ def _build(cc: str, flags: list[str], source: str, fn_name: str, lib: Path, labe
                 path.unlink(missing_ok=True)
             except OSError:
                 pass
-    log.debug("compiled %s in %.1f s", label, time.perf_counter() - t0)
+    seconds = time.perf_counter() - t0
+    log.debug("compiled %s in %.1f s", label, seconds)
+    _log_compile(label, len(source), flags, seconds)
     evict_cache(lib.parent, cache_limit_bytes(), keep=lib)
     loaded = _load(fn_name, lib)
     if loaded is None:

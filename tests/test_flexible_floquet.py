@@ -71,7 +71,7 @@ def test_floquet_multipliers_of_a_spinning_blade_are_its_rotating_frame_eigenval
     expected = np.sort_complex(np.exp(lam * period))
     errors = []
     for n in (200, 400):
-        r = floquet(model, model.default_state(), None, period, n_steps=n)
+        r = floquet(model, model.default_state(), None, period, n_steps=n, keep_transitions=True)
         assert r.periodicity_defect < 1e-12 and r.state_names == ("blade.z1", "blade.z1_rate")
         errors.append(np.max(np.abs(np.sort_complex(r.multipliers) - expected)))
     assert errors[0] < 3e-7 and errors[1] < 2e-8
@@ -79,3 +79,7 @@ def test_floquet_multipliers_of_a_spinning_blade_are_its_rotating_frame_eigenval
     assert np.all(np.abs(r.exponents.real + ZETA * omega_n) < 1e-5 * omega_n)
     w = np.max(r.exponents.imag)
     assert abs(w) < OMEGA / 2 and w + OMEGA == pytest.approx(omega_n * math.sqrt(1 - ZETA ** 2), rel=1e-6)
+    # the dominant harmonic of the periodic part in the blade's own coordinate is 1/rev: unfolded,
+    # the frequency is the damped rotating-frame one
+    _lam, _vecs, freq = r.unfolded_frequencies(["blade.z1"])
+    np.testing.assert_allclose(np.sort(np.abs(freq)), omega_n * math.sqrt(1 - ZETA ** 2), rtol=1e-6)

@@ -75,6 +75,12 @@ class FloquetResult:
     stable : bool
         All |μ| < 1 (asymptotically stable orbit).
     message : str
+    transitions : numpy.ndarray or None
+        With ``floquet(..., keep_transitions=True)``: Φ(t_j) E(x0) at the n_steps step starts
+        t_j = t0 + j T/n (shape (n, nx, n_reduced)), the full-coordinate response to each reduced
+        initial perturbation; used by :meth:`unfolded_frequencies`.
+    full_state_names : tuple[str, ...]
+        The model's state names (rows of ``transitions``).
     """
 
     monodromy: np.ndarray
@@ -87,6 +93,42 @@ class FloquetResult:
     periodicity_defect: float
     stable: bool
     message: str
+    transitions: np.ndarray | None = None
+    full_state_names: tuple = ()
+
+    def unfolded_frequencies(self, states: Sequence[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r"""Frequencies of the Floquet modes with the 2π/T ambiguity resolved by the dominant harmonic.
+
+        A Floquet solution is :math:`y(t) = e^{\lambda t} p(t)` with p T-periodic; adding n 2π/T to
+        Im λ moves the harmonic n of p into the exponential. The frequency reported is
+        Im λ + n* 2π/T, with n* the harmonic of p carrying most of the energy in ``states`` (full
+        state names, e.g. a blade's modal coordinates for its frequency in the rotating frame, or
+        the body rates for what an on-board sensor sees), the usual choice of Peters and Hohenemser
+        (J. American Helicopter Society 16(2), 1971, 25-33). Needs ``keep_transitions=True``.
+
+        Returns
+        -------
+        (eigenvalues λ, eigenvectors (columns, reduced coordinates), unfolded frequencies [rad/s])
+        """
+        if self.transitions is None:
+            raise OperatingPointError("unfolded_frequencies needs floquet(..., keep_transitions=True)")
+        unknown = [s for s in states if s not in self.full_state_names]
+        if unknown or not states:
+            raise SpecError(f"states: unknown or empty {unknown or list(states)}; the model's states are "
+                            f"{', '.join(self.full_state_names)}")
+        rows = [self.full_state_names.index(s) for s in states]
+        mu, vecs = np.linalg.eig(self.monodromy)
+        lam = np.log(mu.astype(complex)) / self.period
+        n = self.transitions.shape[0]
+        t = np.arange(n) * self.period / n
+        harmonics = np.fft.fftfreq(n, d=1.0 / n)
+        freq = np.empty(len(lam))
+        for k in range(len(lam)):
+            y = self.transitions[:, rows, :] @ vecs[:, k]              # (n, len(rows))
+            pk = y * np.exp(-lam[k] * t)[:, None]
+            energy = np.sum(np.abs(np.fft.fft(pk, axis=0)) ** 2, axis=1)
+            freq[k] = lam[k].imag + harmonics[int(np.argmax(energy))] * 2 * math.pi / self.period
+        return lam, vecs, freq
 
 
 def _input_function(model, u0) -> Callable[[float], np.ndarray]:
@@ -116,7 +158,7 @@ def _chart_defect(lay: _Layout, x0: np.ndarray, x1: np.ndarray, names, ignored) 
 
 def floquet(model, x0, u0, period: float, *, p=None, t0: float = 0.0, n_steps: int = 1000,
             reduce_attitude: bool = True, tol: float = 1e-6, allow_non_periodic: bool = False,
-            ignore_states: Sequence[str] | None = None) -> FloquetResult:
+            ignore_states: Sequence[str] | None = None, keep_transitions: bool = False) -> FloquetResult:
     r"""Monodromy matrix, characteristic multipliers and exponents of a periodic orbit.
 
     Integrates the orbit and its variational equation in the model's full coordinates,
@@ -155,6 +197,8 @@ def floquet(model, x0, u0, period: float, *, p=None, t0: float = 0.0, n_steps: i
         Skip the periodicity check (the result is then Φ over [t0, t0 + T], not a monodromy).
     ignore_states : list of str, optional
         Reduced states not required to be periodic (default :func:`default_ignored_states`).
+    keep_transitions : bool
+        Keep Φ(t_j) E(x0) at every step (for :meth:`FloquetResult.unfolded_frequencies`).
 
     Returns
     -------
@@ -185,8 +229,11 @@ def floquet(model, x0, u0, period: float, *, p=None, t0: float = 0.0, n_steps: i
     h = float(period) / n_steps
     xk = x.copy()
     Phi = np.eye(model.nx)
+    kept = []
     for k in range(n_steps):
         tk = t0 + k * h
+        if keep_transitions:
+            kept.append(Phi.copy())
         xk, Phi = step(tk, h, xk, Phi, uf(tk), uf(tk + h / 2), uf(tk + h), pv)
         xk = np.asarray(xk, dtype=float).reshape(-1)
         Phi = np.asarray(Phi, dtype=float)
@@ -218,7 +265,9 @@ def floquet(model, x0, u0, period: float, *, p=None, t0: float = 0.0, n_steps: i
            f"periodicity defect {defect:.2g}")
     return FloquetResult(monodromy=M, multipliers=mu, exponents=lam, period=float(period),
                          state_names=tuple(names), x0=x, x_final=x_final, periodicity_defect=defect,
-                         stable=stable, message=msg)
+                         stable=stable, message=msg,
+                         transitions=(np.array(kept) @ E0.reshape(model.nx, lay.n)) if keep_transitions else None,
+                         full_state_names=tuple(model.state_names))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -16,6 +16,7 @@ import pytest
 
 import rotorlab
 from rotorlab.analysis.periodic import floquet
+from rotorlab.errors import OperatingPointError, SpecError
 from rotorlab.mbd.beam_modes import BeamProperties, beam_modes
 from rotorlab.spec import spec_from_dict
 
@@ -83,3 +84,14 @@ def test_floquet_multipliers_of_a_spinning_blade_are_its_rotating_frame_eigenval
     # the frequency is the damped rotating-frame one
     _lam, _vecs, freq = r.unfolded_frequencies(["blade.z1"])
     np.testing.assert_allclose(np.sort(np.abs(freq)), omega_n * math.sqrt(1 - ZETA ** 2), rtol=1e-6)
+
+
+def test_unfolding_needs_the_transitions_and_known_states(spinning_blade):
+    model = spinning_blade
+    period = 2 * math.pi / OMEGA
+    plain = floquet(model, model.default_state(), None, period, n_steps=20)
+    with pytest.raises(OperatingPointError, match="keep_transitions=True"):
+        plain.unfolded_frequencies(["blade.z1"])
+    kept = floquet(model, model.default_state(), None, period, n_steps=20, keep_transitions=True)
+    with pytest.raises(SpecError, match="blade.z9"):
+        kept.unfolded_frequencies(["blade.z9"])

@@ -15,7 +15,8 @@ Cheaper paths, each a row: ``[1 blade mode]`` keeps one flap mode per blade (the
 first flap; the 1102 Hz second mode, which sets the 1e-4 s step, is dropped) and runs RK4 at
 2e-4 s (20 steps per revolution, the resolution the 1/rev blade loads need); ``[cvodes]`` is the
 full flexible model with CVODES BDF (CasADi VM and its exact Jacobian, no gcc; rtol 1e-6), which
-steps over the damped elastic modes but still follows the 1/rev and 2/rev rotor loads.
+steps over the damped elastic modes but still follows the 1/rev and 2/rev rotor loads (its flight
+is at most 0.2 s, run twice: the CasADi integrator is built for one output grid).
 """
 
 from __future__ import annotations
@@ -80,16 +81,19 @@ def main() -> None:
             name = f"{name} [{variant}]"
         us = _per_eval(model, n_eval, native=not args.vm)
         for dt in dts:
-            if dt is None:                                  # CVODES BDF on the VM
+            if dt is None:      # CVODES BDF on the VM: the integrator is built per flight length, so warm at it
+                flight = min(duration, 0.2)
                 options = {"method": "cvodes", "rtol": 1e-6, "atol": 1e-9, "output_dt": 1e-3}
+                model.simulate(flight, **options)
             else:
+                flight = duration
                 options = {"dt": dt, "compiled": compiled}
-            model.simulate(min(duration, 0.01), **options)    # compile and warm
+                model.simulate(min(duration, 0.01), **options)    # compile and warm the RK4 chunk
             t0 = time.perf_counter()
-            result = model.simulate(duration, **options)
+            result = model.simulate(flight, **options)
             wall = time.perf_counter() - t0
             rows.append((name, build, model.nq, model.nv, model.functions["xdot"].n_instructions(), us, dt,
-                         duration / wall, result.success))
+                         flight / wall, result.success))
     print(f"{'model':48s} {'build [s]':>9s} {'nq':>4s} {'nv':>4s} {'instr.':>8s} {'us/xdot':>8s} {'dt [s]':>7s} "
           f"{'real-time factor':>17s}")
     for name, build, nq, nv, ins, us, dt, rtf, ok in rows:

@@ -56,6 +56,9 @@ def main() -> None:
     args = parser.parse_args()
     os.environ.setdefault("ROTORLAB_CACHE", tempfile.mkdtemp(prefix="rotorlab-bench-"))
     n = 200 if args.quick else 5000
+    # the smoke run keeps the BEMT graphs small: 50 annuli x 25 iterations of the coaxial pair is 2.2 MB
+    # of C, which gcc takes minutes to compile
+    annuli, iterations = (8, 5) if args.quick else (50, 25)
     rows = []
     rng = np.random.default_rng(1)
     for mode, inflow in (("disc", "none"), ("disc", "uniform"), ("disc", "pitt_peters"), ("blade", "uniform")):
@@ -74,12 +77,12 @@ def main() -> None:
     from rotorlab.aero.coaxial import coaxial_function
     from rotorlab.spec.rotor_io import load_rotor_file
     spec = load_rotor_file("harrington-rotor-2")
-    f = bemt_function(spec.rotor, 50, 25)
+    f = bemt_function(spec.rotor, annuli, iterations)
     us, ops = _per_eval(f, [np.full((1, n), 0.12), np.zeros((1, n))], n)
-    rows.append(("BEMT hover, 50 annuli, 25 loss iterations", f"{us:.2f} µs", f"{ops} SX instructions"))
-    g = coaxial_function(spec.rotor, spec.coaxial, 50, 25)
+    rows.append((f"BEMT hover, {annuli} annuli, {iterations} loss iterations", f"{us:.2f} µs", f"{ops} SX instructions"))
+    g = coaxial_function(spec.rotor, spec.coaxial, annuli, iterations)
     us, ops = _per_eval(g, [np.full((1, n), 0.12), np.full((1, n), 0.14), np.zeros((1, n))], n)
-    rows.append(("coaxial BEMT (upper + lower), 50 annuli", f"{us:.2f} µs", f"{ops} SX instructions"))
+    rows.append((f"coaxial BEMT (upper + lower), {annuli} annuli", f"{us:.2f} µs", f"{ops} SX instructions"))
     width = max(len(r[0]) for r in rows)
     print(f"{'rotor load evaluation (compiled, per call)':<{width}}  cost        graph")
     for name, cost, note in rows:

@@ -11,6 +11,9 @@ import rotorlab
 
 # keep compiled libraries of the test run inside the work tree (CI starts from a fresh clone)
 os.environ.setdefault("ROTORLAB_CACHE", os.path.join(os.path.dirname(__file__), "..", ".rotorlab_cache"))
+# tests run short simulations: gcc's time, not the generated code's speed, is what a fresh clone waits for
+# (rotorlab.sim.compiled.optimisation_flags; the speed build is what users and benchmarks get)
+os.environ.setdefault("ROTORLAB_OPTIMIZE", "compile-time")
 
 
 @pytest.fixture(scope="session")

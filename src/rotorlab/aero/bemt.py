@@ -46,10 +46,22 @@ def annulus_inflow(rotor: RotorSpec, r: float, theta_0, lambda_c, iterations: in
     that root is negative or complex (e.g. a negative collective in hover, where eq. 3.131 alone
     gives NaN, or a spurious positive thrust for small negative θ) the flow is up through the annulus
     and λ = b' − √(b'² − σaθr/8F), b' = σa/16F + λ_c/2: the mirror image (θ, λ_c, λ) → −(θ, λ_c, λ)."""
-    a = rotor.airfoil.lift_slope
     sigma = rotor.blades * rotor.chord_at(r) / (math.pi * rotor.radius)
     theta = theta_0 + rotor.twist_at(r) - rotor.airfoil.alpha_zero_lift
-    use_root = root_loss and rotor.root_cutout > 0
+    use_root = bool(root_loss and rotor.root_cutout > 0)
+    fn = _annulus_function(int(rotor.blades), float(rotor.root_cutout), int(iterations), bool(tip_loss), use_root)
+    lam, F = fn(r, sigma, rotor.airfoil.lift_slope, theta, lambda_c)
+    return lam, F
+
+
+@lru_cache(maxsize=64)
+def _annulus_function(blades: int, root_cutout: float, iterations: int, tip_loss: bool,
+                      use_root: bool) -> ca.Function:
+    """``annulus(r, σ, a, θ, λ_c) -> (λ, F)``: the fixed-point iteration of :func:`annulus_inflow`
+    built once per rotor layout and iteration count. Calling it on symbols inlines the same
+    operations (the graph is unchanged), at C++ instead of Python speed: building a 400-annulus
+    rotor took minutes when every annulus re-ran the iteration in Python."""
+    r, sigma, a, theta, lambda_c = (ca.SX.sym(n) for n in ("r", "sigma", "a", "theta", "lambda_c"))
     F = 1.0
     lam = None
     for _ in range(iterations if (tip_loss or use_root) else 1):
@@ -65,10 +77,11 @@ def annulus_inflow(rotor: RotorSpec, r: float, theta_0, lambda_c, iterations: in
         phi = ca.fmax(ca.fabs(lam) / r, 1e-9)
         F = 1.0
         if tip_loss:
-            F = F * (2 / math.pi) * ca.acos(ca.exp(-rotor.blades * (1 - r) / (2 * r * phi)))
+            F = F * (2 / math.pi) * ca.acos(ca.exp(-blades * (1 - r) / (2 * r * phi)))
         if use_root:
-            F = F * (2 / math.pi) * ca.acos(ca.exp(-rotor.blades * (r - rotor.root_cutout) / (2 * r * phi)))
-    return lam, F
+            F = F * (2 / math.pi) * ca.acos(ca.exp(-blades * (r - root_cutout) / (2 * r * phi)))
+    return ca.Function("annulus", [r, sigma, a, theta, lambda_c], [lam, ca.SX(F)],
+                       ["r", "sigma", "a", "theta", "lambda_c"], ["lambda", "F"])
 
 
 def bemt_expressions(rotor: RotorSpec, theta_0, lambda_c, n_annuli: int = 50, iterations: int = 25,

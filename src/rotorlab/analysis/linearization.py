@@ -301,12 +301,17 @@ def _detect_prescribed(model, xdot, xs, us) -> list[int]:
     depending on u."""
     if model.nu == 0:
         return []
-    J = ca.jacobian(xdot, xs)
-    out = []
-    for i in range(model.nq):
-        if J[i, :].nnz() == 0 and ca.depends_on(xdot[i], us):
-            out.append(i)
-    return out
+    rows = set(ca.jacobian_sparsity(xdot, xs).get_triplet()[0])      # structure only: no Jacobian built
+    return [i for i in range(model.nq) if i not in rows and ca.depends_on(xdot[i], us)]
+
+
+def _prescribed_indices(model) -> list[int]:
+    """Indices of :func:`prescribed_coordinates` (once per description, see ``Model.derived``)."""
+    def detect(m):
+        xs, us = ca.SX.sym("x", m.nx), ca.SX.sym("u", m.nu)
+        xdot = m.functions["xdot"](ca.SX.sym("t"), xs, us, ca.SX.sym("p", m.np))
+        return tuple(_detect_prescribed(m, xdot, xs, us))
+    return list(model.derived(("prescribed coordinates",), detect))
 
 
 class _Symbolic:
@@ -319,9 +324,7 @@ class _Symbolic:
         x0 = ca.SX.sym("x0", nx)
         u = ca.SX.sym("u", nu)
         p = ca.SX.sym("p", npar)
-        xs = ca.SX.sym("x", nx)
-        f_full = model.functions["xdot"](t, xs, u, p)
-        self.prescribed = _detect_prescribed(model, f_full, xs, u)
+        self.prescribed = _prescribed_indices(model)
         lay = _Layout(model, reduce_attitude, self.prescribed)
         self.layout = lay
         d = ca.SX.sym("dxi", lay.n)
@@ -469,8 +472,7 @@ def prescribed_coordinates(model) -> list[str]:
     These are configuration entries whose rate is an input and whose row of ∂ẋ/∂x is zero: a clock
     driven from outside, not a dynamic state. :func:`linearize` holds them at their value in x0
     and drops them from the linear model, and excludes them from the equilibrium check."""
-    sym = _symbolic(model, True)
-    return [model.state_names[i] for i in sym.prescribed]
+    return [model.state_names[i] for i in _prescribed_indices(model)]
 
 
 def default_ignored_states(model) -> list[str]:

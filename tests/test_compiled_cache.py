@@ -187,7 +187,7 @@ def test_the_compile_time_policy_and_the_compile_log(cache, gcc_calls, monkeypat
     monkeypatch.setenv("ROTORLAB_OPTIMIZE", "speed")
     assert compiled.optimisation_flags(300_000)[0] == "-O3" and compiled.optimisation_flags(3_000_000) == ("-O0",)
     monkeypatch.setenv("ROTORLAB_OPTIMIZE", "compile-time")
-    assert compiled.optimisation_flags(200_000) == ("-O1",) and compiled.optimisation_flags(300_000) == ("-O0",)
+    assert compiled.optimisation_flags(50_000) == ("-O1",) and compiled.optimisation_flags(300_000) == ("-O0",)
     fast = fresh_model().simulate(0.3, dt=1e-3)
     monkeypatch.setenv("ROTORLAB_OPTIMIZE", "speed")
     quick = fresh_model().simulate(0.3, dt=1e-3)

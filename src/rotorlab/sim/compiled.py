@@ -45,15 +45,17 @@ _COMMON = ["-fPIC", "-shared", "-fno-math-errno"]
 # (0.3 MB of C) compiles in ~2 s at -O3; a flapping single-rotor helicopter (5 MB) takes ~5 min
 # at -O3, 36 s at -O1 and 8 s at -O0, running only ~20 % slower at -O0 than at -O1.
 _LEVELS = ((1_000_000, ("-O3", "-march=native")), (2_500_000, ("-O1",)))
-# ``$ROTORLAB_OPTIMIZE=compile-time``: for short runs (the test suite), where gcc's time dominates
-_LEVELS_COMPILE_TIME = ((250_000, ("-O1",)),)
+# ``$ROTORLAB_OPTIMIZE=compile-time``: for short runs (the test suite), where gcc's time dominates.
+# Measured on the rotor demo's RK4 chunk (0.22 MB of C, 2-core machine at load 5): -O0 compiles in
+# 6.9 s and runs a 2000-step chunk in 9.2 ms, -O1 in 23 s and 2.4 ms, -O3 -march=native in 30 s
+_LEVELS_COMPILE_TIME = ((60_000, ("-O1",)),)
 OPTIMIZE_CHOICES = ("speed", "compile-time")
 
 
 def optimisation_flags(source_bytes: int) -> tuple[str, ...]:
     """gcc optimisation flags for a generated source of this size (-march=native measured 1.5x
     faster on the rotor demo's RK4 loop; the CPU model is part of the cache key). With
-    ``$ROTORLAB_OPTIMIZE=compile-time``, -O1 up to 0.25 MB of C and -O0 above it."""
+    ``$ROTORLAB_OPTIMIZE=compile-time``, -O1 up to 60 kB of C and -O0 above it."""
     policy = os.environ.get("ROTORLAB_OPTIMIZE", "speed") or "speed"
     if policy not in OPTIMIZE_CHOICES:
         _warn_once(f"ROTORLAB_OPTIMIZE={policy!r} is not one of {', '.join(OPTIMIZE_CHOICES)}; using speed")

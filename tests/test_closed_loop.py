@@ -107,8 +107,7 @@ def test_mpc_infeasible_at_start_and_in_flight(body, lin):
     cart past what |fx| <= 0.5 N can stop before x = 1 m): the run stops, keeps what it computed and
     reports the time."""
     mpc = LinearMPC(lin, Q=1.0, R=1.0, period=0.1, horizon=10, inputs=["fx"], states=["base.x", "base.vx"],
-                    input_bounds={"fx": (-0.5, 0.5)},
-                    state_bounds={"base.x": (-1.0, 1.0)})
+                    input_bounds={"fx": (-0.5, 0.5)}, state_bounds={"base.x": (-1.0, 1.0)}, state_bound_penalty=None)
     with pytest.raises(ControlError, match=r"MPC infeasible at t = 0 s.*at the start"):
         fly(body, 1.0, controller=mpc, x0=body.make_state({"base.z": -10.0, "base.x": 3.0}), compiled=False, dt=0.1)
 
@@ -127,6 +126,48 @@ def test_mpc_infeasible_at_start_and_in_flight(body, lin):
     t_fail = float(run.message.split("t = ")[1].split(" s")[0])
     assert 0.5 < t_fail < 5.0 and run.time[-1] == pytest.approx(t_fail - 0.1)
     assert np.all(np.isfinite(run["base.x"]))
+
+
+def test_soft_state_bounds_keep_flying_and_report_the_violation(body, lin):
+    """The same fault with the bound soft (exact penalty): every QP stays feasible, the flight completes,
+    the cart passes x = 1 m (it cannot stop: after 0.5 s the net force is >= 1.5 N forward), and the
+    violation is reported by the slack and by the summary, matching the truth's own excess."""
+    mpc = LinearMPC(lin, Q=1.0, R=1.0, period=0.1, horizon=10, inputs=["fx"], states=["base.x", "base.vx"],
+                    input_bounds={"fx": (-0.5, 0.5)}, state_bounds={"base.x": (-1.0, 1.0)})
+    mpc.bind(body)
+
+    class Faulty:
+        period = 0.1
+        state_bounds = mpc.state_bounds
+        internal_names = mpc.internal_names
+
+        def step(self, t, x):
+            u = mpc.step(t, x)
+            if t >= 0.5:
+                u[0] += 2.0
+            self.last_internals = mpc.last_internals
+            return u
+    run = fly(body, 3.0, controller=Faulty(), compiled=False, dt=0.1)
+    assert run.success, run.message
+    excess = np.max(run["base.x"]) - 1.0
+    assert excess > 0.5                                   # x > 1.5 m: a hard bound could not have been held
+    assert np.nanmax(run["ctrl.mpc.slack"]) > 0.5         # the predicted violation
+    assert run.summary()["bounds"]["base.x"]["max_violation"] == pytest.approx(excess, rel=1e-12)
+    assert np.all(np.abs(run["input.fx"] - np.where(run.time >= 0.5, 2.0, 0.0)) <= 0.5 + 1e-9)   # inputs stay hard
+
+
+def test_soft_bounds_with_a_large_penalty_equal_the_hard_solution(body, lin):
+    """Exact penalty: where the hard-constrained problem is feasible (the bounded step of the test above,
+    speed bound active), the soft problem with ρ = 1e4 has zero slack and the same commands."""
+    kw = dict(Q={"base.x": 5.0, "base.vx": 0.1}, R=0.05, period=0.05, horizon=30, inputs=["fx"],
+              states=["base.x", "base.vx"], input_bounds={"fx": (-0.6, 0.6)}, state_bounds={"base.vx": (-0.8, 0.8)},
+              references=["base.x"])
+    runs = [fly(body, 3.0, controller=LinearMPC(lin, **kw, state_bound_penalty=pen), reference={"base.x": 4.0},
+                compiled=False, dt=0.05) for pen in (None, 1e4)]
+    assert all(r.success for r in runs)
+    assert np.max(runs[0]["base.vx"]) > 0.8 - 1e-6                       # the bound is active
+    assert np.nanmax(np.abs(runs[1]["ctrl.mpc.slack"])) < 1e-9
+    assert np.allclose(runs[0]["input.fx"], runs[1]["input.fx"], atol=1e-7, rtol=0)
 
 
 def test_pid_step_response_meets_the_designed_overshoot_and_settling_time(slider):

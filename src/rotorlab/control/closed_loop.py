@@ -127,12 +127,13 @@ class ClosedLoopResult(Result):
 
     def summary(self, *, start: float | None = None) -> dict:
         """Tracking error (RMS and max of ref − signal per reference), control effort (RMS of
-        u − u_trim per driven input), estimator consistency (mean NEES and NIS against their degrees
+        u − u_trim per driven input), the largest violation of the controller's state bounds (``bounds``),
+        estimator consistency (mean NEES and NIS against their degrees
         of freedom, and the fraction of samples inside the per-sample 95 % chi-square interval) and the real-time factor of the loop (simulated time / run time, without
         the one-off graph building and compilation, which ``wall_time_s`` includes)."""
         t = self.time
         sel = t >= (start if start is not None else t[0]) - 1e-12
-        out: dict = {"tracking": {}, "effort": {}, "consistency": {}}
+        out: dict = {"tracking": {}, "effort": {}, "consistency": {}, "bounds": {}}
         for name in self.groups.get("reference", []):
             sig = name[len("ref."):]
             measured = self.metadata.get("reference_signals", {}).get(sig, sig)
@@ -146,6 +147,11 @@ class ClosedLoopResult(Result):
             du = du[np.isfinite(du)]
             if du.size and np.any(np.abs(du) > 0):
                 out["effort"][key] = float(np.sqrt(np.mean(du**2)))
+        for name, (lo, hi) in self.metadata.get("state_bounds", {}).items():
+            if name in self:          # absolute bounds on states of the result (not rotation-error offsets)
+                v = self[name][sel]
+                out["bounds"][name] = {"lower": lo, "upper": hi, "max_violation": float(
+                    max(0.0, np.max(v - hi, initial=-np.inf), np.max(lo - v, initial=-np.inf)))}
         from scipy.stats import chi2
 
         def test(v, dof):
@@ -633,6 +639,8 @@ def _make_result(model, suite, estimator, ctrl, times, L, ncov, est_idx, pvec, m
         "created": datetime.now(UTC).isoformat(timespec="seconds"), "kind": "closed_loop",
         "estimator_dof": int(ncov), "nis_dof": nis_dof,
         "u_trim": dict(zip(model.input_names, map(float, _trim_of(ctrl, model)))),
+        "state_bounds": {k: [float(lo), float(hi)] for k, (lo, hi) in
+                         getattr(getattr(ctrl, "inner", ctrl), "state_bounds", {}).items()},
         "plot": list(model.spec.simulation.plot),
         **meta,
     }

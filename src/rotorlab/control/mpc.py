@@ -1,37 +1,51 @@
-r"""Linear model-predictive control with input and state bounds (a QP through CasADi's conic solvers).
+r"""Linear model-predictive control with hard input bounds and soft (exact L1 penalty) state bounds.
 
 On the exact ZOH discretisation (F, G) of a :class:`~rotorlab.analysis.LinearModel` at the
 controller period T, with e = δξ − ξ_ref (ξ_ref: offsets of neutral states such as positions and
 heading, so that e obeys the same dynamics):
 
 .. math::
-    \min_{\delta u_0..\delta u_{N-1},\, e_1..e_N}\ \sum_{k=0}^{N-1} (e_k^T Q e_k + \delta u_k^T R\, \delta u_k)
-        + e_N^T P e_N
+    \min_{\delta u,\, s \ge 0}\ \sum_{k=0}^{N-1} (e_k^T Q e_k + \delta u_k^T R\, \delta u_k)
+        + e_N^T P e_N + \rho \sum_i (s_i + 10^{-3} s_i^2)
     \quad \text{s.t.}\ e_{k+1} = F e_k + G \delta u_k,\ u_{min} \le u_0 + \delta u_k \le u_{max},\
-        \xi_{min} \le \xi_{ref} + e_k \le \xi_{max}
+        \xi_{min,i} - s_i \le \xi_{ref,i} + e_{k,i} \le \xi_{max,i} + s_i \ (k = 1..N)
 
 with P the discrete Riccati solution of (F, G, Q, R) (``control.dare``), so that with no bound
 active the first move equals the discrete LQR −K e₀ (the tail is the unconstrained optimum). The
-QP is condensed onto the inputs (e = Φ e₀ + Γ δU: N m variables, the bounded states' rows of Γ
-as constraints) and solved every period by ``casadi.conic`` (``osqp`` by default, tolerances 1e-9,
-no polishing: OSQP prints its polishing status even when not verbose; ``qpoases``, ``qrqp`` or any
-conic plugin), warm-started from the previous solution shifted by one step. A solve that fails raises
-:class:`~rotorlab.errors.ControlError` with the time (the closed loop then stops and keeps the run).
+slack s_i of each bounded state (its worst violation over the horizon) makes the state bounds soft
+with an exact penalty [2]: for ρ (``state_bound_penalty``) above the sum of the hard problem's
+multipliers of that bound the solution is the hard-constrained one (s = 0), and a bound that cannot
+be held costs ρ per unit of violation instead of making the QP infeasible; the small quadratic term
+keeps the Hessian positive definite. ``state_bound_penalty=None`` keeps the state bounds hard. The
+input bounds are always hard.
+
+The QP is condensed onto the inputs and slacks (e = Φ e₀ + Γ δU): its matrices are built once, and
+each period only vectors change (the linear cost 2 Γᵀ Q̄ Φ e₀ and the state rows' bounds). It is
+solved by ``casadi.conic`` with DAQP [3] by default (a dual active-set solver for small dense QPs:
+exact, no tolerance to tune); the previous solution shifted by one step is passed as the initial
+guess (used by the solvers that warm-start, qpOASES and OSQP). Any other conic plugin can be chosen (``qpoases``, ``osqp`` at eps 1e-5 with polishing, ``qrqp``,
+``proxqp``; ``solver_options`` are passed to it). Measured on srh-mpc-kf (N = 50, 4 inputs, 15
+states), see docs/closed-loop.md. A solve that fails raises :class:`~rotorlab.errors.ControlError`
+with the time (the closed loop then stops and keeps the run).
 
 References
 ----------
 .. [1] J. B. Rawlings, D. Q. Mayne, M. M. Diehl, Model Predictive Control: Theory, Computation, and
    Design, 2nd ed. (2017), ch. 1-2 (terminal cost from the Riccati equation).
-.. [2] B. Stellato et al., "OSQP: an operator splitting solver for quadratic programs", Math. Prog.
-   Comp. 12 (2020).
+.. [2] E. C. Kerrigan, J. M. Maciejowski, "Soft constraints and exact penalty functions in model
+   predictive control", UKACC International Conference (Control 2000).
+.. [3] D. Arnström, A. Bemporad, D. Axehill, "A dual active-set solver for embedded quadratic
+   programming using recursive LDLᵀ updates", IEEE Trans. Automatic Control 67(8) (2022).
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 import time as _time
 from collections.abc import Mapping, Sequence
 
-import casadi as ca
 import numpy as np
 
 from ..errors import ControlError, SpecError
@@ -40,6 +54,31 @@ from ..estimation.manifold import chart
 from .lqr import subsystem, weight_matrix
 
 __all__ = ["LinearMPC"]
+
+_SLACK_QUADRATIC = 1e-3     # ρ₂ = 1e-3 ρ [1/unit]: keeps H positive definite (dual active-set solvers need it)
+_SOLVER_DEFAULTS = {
+    "qpoases": {"printLevel": "none", "sparse": False},
+    "osqp": {"osqp": {"verbose": False, "eps_abs": 1e-5, "eps_rel": 1e-5, "polish": True, "max_iter": 20000},
+             "warm_start_primal": True, "warm_start_dual": True},
+}
+
+
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Silence C-level output on file descriptor 1 (a solver's banner) for the block."""
+    try:
+        sys.stdout.flush()
+        fd = os.dup(1)
+    except (OSError, ValueError):
+        yield
+        return
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(fd, 1)
+        os.close(fd)
 
 
 class LinearMPC:
@@ -56,20 +95,25 @@ class LinearMPC:
     states : list[str], optional
         Reduced states of the prediction model (default all; see :class:`~rotorlab.control.LQR`).
     input_bounds : mapping input -> (lower, upper)
-        Absolute bounds.
+        Absolute bounds (hard).
     state_bounds : mapping reduced state -> (lower, upper)
         Absolute bounds (base.z, base.vx [m, m/s]); rotation errors base.dtheta_* as offsets [rad].
+    state_bound_penalty : float or None
+        ρ of the exact penalty on each bounded state's worst violation over the horizon (per unit of it);
+        None: hard state bounds (an unreachable bound makes the QP infeasible).
     references : list[str]
         Reduced states whose offsets are references.
     solver : str
-        CasADi conic plugin (``osqp``, ``qpoases``, ``qrqp``, ``proxqp``); ``solver_options`` passed to it.
+        CasADi conic plugin (``daqp``, ``qpoases``, ``osqp``, ``qrqp``, ``proxqp``); ``solver_options``
+        are passed to it.
     """
 
     kind = "mpc"
 
     def __init__(self, lin, Q, R, *, period: float, horizon: int, inputs: Sequence[str] | None = None,
                  input_bounds: Mapping | None = None, state_bounds: Mapping | None = None,
-                 references: Sequence[str] = (), solver: str = "osqp", solver_options: Mapping | None = None,
+                 state_bound_penalty: float | None = 1e4,
+                 references: Sequence[str] = (), solver: str = "daqp", solver_options: Mapping | None = None,
                  model=None, states: Sequence[str] | None = None):
         import control
         self.lin = lin.select(inputs=inputs) if inputs is not None else lin
@@ -93,10 +137,9 @@ class LinearMPC:
         for r in self.reference_names:
             if r not in self.state_names:
                 raise SpecError(f"MPC reference {r!r} is not a state of the linear model")
-        full_u0 = np.asarray(self.lin.u0)
         self._u_index = None
         self.u0_sel = None
-        self._full_u0 = full_u0
+        self._full_u0 = np.asarray(self.lin.u0)
         self.input_bounds = dict(input_bounds or {})
         self.state_bounds = dict(state_bounds or {})
         for k in self.input_bounds:
@@ -105,14 +148,20 @@ class LinearMPC:
         for k in self.state_bounds:
             if k not in self.state_names:
                 raise SpecError(f"MPC state_bounds: {k!r} is not a reduced state ({', '.join(self.state_names)})")
+        for k, (lo, hi) in {**self.input_bounds, **self.state_bounds}.items():
+            if not float(lo) <= float(hi):
+                raise SpecError(f"MPC bounds of {k!r}: lower {lo!r} > upper {hi!r}")
+        if state_bound_penalty is not None and not float(state_bound_penalty) > 0:
+            raise SpecError(f"MPC state_bound_penalty must be > 0 (or None for hard bounds), got {state_bound_penalty!r}")
+        self.penalty = None if state_bound_penalty is None else float(state_bound_penalty)
         self.solver_name = solver
         self.solver_options = dict(solver_options or {})
         self.model = model
-        self._solver = None
+        self._qp = None
         self._warm = None
         self.solve_times: list[float] = []
-        self.internal_names = ["mpc.cost", "mpc.solve_time", "mpc.active_bounds"]
-        self.last_internals = np.full(3, np.nan)
+        self.internal_names = ["mpc.cost", "mpc.solve_time", "mpc.active_bounds", "mpc.slack"]
+        self.last_internals = np.full(4, np.nan)
 
     def bind(self, model) -> None:
         if chart(model).names != list(self.lin.state_names):
@@ -121,95 +170,141 @@ class LinearMPC:
         self._local = chart(model).local_fn
         self._u_index = [model.input_names.index(n) for n in self.input_names]
         self.u0_sel = self._full_u0[self._u_index]
+        self._qp = None
 
     # -------------------------------------------------------------- QP
     def _build(self):
-        """Condensed QP in δU = (δu_0..δu_{N-1}): e = Φ e₀ + Γ δU, cost ½ δUᵀ H δU + (Γᵀ Q̄ Φ e₀)ᵀ δU,
-        H = 2 (Γᵀ Q̄ Γ + R̄); the bounded states' rows of Γ are the inequality rows."""
+        """The condensed QP in w = (δU, S): e = Φ e₀ + Γ δU (e_1..e_N), cost ½ wᵀ H w + gᵀ w with
+        H = blockdiag(2 (Γᵀ Q̄ Γ + R̄), 0), g = (2 Γᵀ Q̄ Φ e₀, ρ 1); per bounded state and step either
+        lo ≤ e ≤ hi (hard) or e + s ≥ lo, e − s ≤ hi, s ≥ 0 (soft); δU within the input bounds.
+        Everything but g's first block and the row bounds is built once."""
         n, m, N = self.n, self.m, self.N
         F, G = self.F, self.G
         Phi = np.zeros((N * n, n))
         Gam = np.zeros((N * n, N * m))
-        Fk = np.eye(n)
         powers = [np.eye(n)]
-        for k in range(N):
-            Fk = F @ Fk
-            Phi[k * n:(k + 1) * n] = Fk
-            powers.append(Fk)
-        for k in range(N):                       # e_{k+1} = Σ_j F^{k-j} G δu_j
-            for j in range(k + 1):
-                Gam[k * n:(k + 1) * n, j * m:(j + 1) * m] = powers[k - j] @ G
-        Qbar = np.zeros((N * n, N * n))
-        for k in range(N):
-            Qbar[k * n:(k + 1) * n, k * n:(k + 1) * n] = self.P if k == N - 1 else self.Q
-        Rbar = np.kron(np.eye(N), self.R)
-        self._Phi, self._Gam, self._Qbar = Phi, Gam, Qbar
-        H = 2 * (Gam.T @ Qbar @ Gam + Rbar)
-        self._H_np = 0.5 * (H + H.T)
-        self._bounded = [self.state_names.index(k) for k in self.state_bounds]
-        rows = [k * n + i for k in range(N) for i in self._bounded]
-        self._rows = rows
-        A = Gam[rows] if rows else np.zeros((0, N * m))
-        self._H, self._A = ca.DM(self._H_np), ca.DM(A)
+        for _k in range(N):
+            powers.append(F @ powers[-1])
+        for k in range(N):                       # e_{k+1} = F^{k+1} e_0 + Σ_j F^{k-j} G δu_j
+            Phi[k * n:(k + 1) * n] = powers[k + 1]
+            FG = powers[k] @ G
+            for j in range(N - k):
+                Gam[(j + k) * n:(j + k + 1) * n, j * m:(j + 1) * m] = FG
+        qdiag = [self.Q] * (N - 1) + [0.5 * (self.P + self.P.T)]
+        QG = np.vstack([qdiag[k] @ Gam[k * n:(k + 1) * n] for k in range(N)])      # Q̄ Γ
+        QP_ = np.vstack([qdiag[k] @ Phi[k * n:(k + 1) * n] for k in range(N)])     # Q̄ Φ
+        HU = 2 * (Gam.T @ QG + np.kron(np.eye(N), self.R))
+        self._Mg = 2 * Gam.T @ QP_                                                  # g_U = M_g e₀
+        self._Mc = Phi.T @ QP_                                                      # free Q̄ free = e₀ᵀ M_c e₀
+        self._bounded = np.array([self.state_names.index(k) for k in self.state_bounds], int)
+        nb = len(self._bounded)
+        rows = (np.arange(N)[:, None] * n + self._bounded[None, :]).reshape(-1)
+        Gb, self._Phib = Gam[rows], Phi[rows]
+        soft = self.penalty is not None and nb > 0
+        ns = nb if soft else 0                  # one slack per bounded state: its worst violation over the horizon
+        nU = N * m
+        self._nU, self._ns, self._soft = nU, ns, soft
+        H = np.zeros((nU + ns, nU + ns))
+        H[:nU, :nU] = 0.5 * (HU + HU.T)
+        H[nU:, nU:] = 2 * _SLACK_QUADRATIC * self.penalty * np.eye(ns) if soft else np.zeros((0, 0))
+        if soft:
+            E = np.kron(np.ones((N, 1)), np.eye(nb))
+            A = np.block([[Gb, E], [Gb, -E]])
+        else:
+            A = Gb
+        self._H, self._Arows = H, A
+        self._g_s = np.full(ns, self.penalty if soft else 0.0)
+        lo_u, hi_u = np.full(m, -np.inf), np.full(m, np.inf)
+        for name, (lo, hi) in self.input_bounds.items():
+            j = self.input_names.index(name)
+            lo_u[j], hi_u[j] = lo - self.u0_sel[j], hi - self.u0_sel[j]
+        self._lo_u, self._hi_u = np.tile(lo_u, N), np.tile(hi_u, N)
+        self._lbx = np.r_[self._lo_u, np.zeros(ns)]
+        self._ubx = np.r_[self._hi_u, np.full(ns, np.inf)]
+        self._sb_lo = np.array([self.state_bounds[self.state_names[i]][0] for i in self._bounded], float)
+        self._sb_hi = np.array([self.state_bounds[self.state_names[i]][1] for i in self._bounded], float)
+        self._sb_origin = np.array([self._origin(self.state_names[i]) for i in self._bounded], float)
+        self._ref_pos = np.array([self.state_names.index(r) for r in self.reference_names], int)
+        self._ref_origin = np.array([self._origin(r) for r in self.reference_names], float)
+        self._col_blocks = [m]                  # per-step blocks of w (the slacks follow), for the shifted warm start
+        self._row_blocks = [nb, nb] if soft else [nb] if nb else []
+        lba, uba = self._row_bounds(np.zeros(n), np.zeros(n))
+        g = np.r_[np.zeros(nU), self._g_s]
+        import casadi as ca
         opts = {"error_on_fail": False}
-        if self.solver_name == "osqp":
-            opts.update({"osqp": {"verbose": False, "eps_abs": 1e-9, "eps_rel": 1e-9, "polish": False,
-                                  "max_iter": 20000}, "warm_start_primal": True, "warm_start_dual": True})
-        elif self.solver_name == "qpoases":
-            opts.update({"printLevel": "none", "sparse": False})
+        opts.update(_SOLVER_DEFAULTS.get(self.solver_name, {}))
         opts.update(self.solver_options)
-        self._solver = ca.conic("mpc", self.solver_name, {"h": self._H.sparsity(), "a": self._A.sparsity()}, opts)
+        self._Hd, self._Ad = ca.DM(H), ca.DM(A)
+        with _quiet_stdout():                    # qpOASES prints its licence banner when it is created
+            self._qp = ca.conic("mpc", self.solver_name, {"h": self._Hd.sparsity(), "a": self._Ad.sparsity()}, opts)
+
+    def _row_bounds(self, e0: np.ndarray, xi_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of the state rows at the error e₀ and reference offsets ξ_ref (vectorised)."""
+        if not len(self._bounded):
+            return np.zeros(0), np.zeros(0)
+        N = self.N
+        base = np.tile(self._sb_origin + xi_ref[self._bounded], N) + self._Phib @ e0
+        lo, hi = np.tile(self._sb_lo, N) - base, np.tile(self._sb_hi, N) - base
+        if self._soft:
+            inf = np.full(lo.size, np.inf)
+            return np.r_[lo, -inf], np.r_[inf, hi]
+        return lo, hi
+
+    @staticmethod
+    def _shift(v: np.ndarray, widths: Sequence[int], N: int) -> np.ndarray:
+        """A vector of per-step blocks (N × width each, in order) shifted one step ahead, the last repeated."""
+        out, o = [], 0
+        for w in widths:
+            B = v[o:o + N * w].reshape(N, w)
+            out.append(np.vstack([B[1:], B[-1:]]).reshape(-1))
+            o += N * w
+        return np.concatenate(out + [v[o:]])
 
     def solve(self, e0: np.ndarray, ref: np.ndarray, t: float = 0.0) -> np.ndarray:
         """Optimal δu sequence (N × m) from the error e₀ = δξ − ξ_ref; raises ControlError when it fails."""
-        if self._solver is None:
+        if self._qp is None:
             self._build()
-        n, m, N = self.n, self.m, self.N
-        free = self._Phi @ e0                         # e_1..e_N with δU = 0
-        g = 2 * self._Gam.T @ self._Qbar @ free
-        lbx, ubx = np.full(N * m, -np.inf), np.full(N * m, np.inf)
-        for name, (lo, hi) in self.input_bounds.items():
-            j = self.input_names.index(name)
-            lbx[j::m] = lo - self.u0_sel[j]
-            ubx[j::m] = hi - self.u0_sel[j]
+        N, m, nU = self.N, self.m, self._nU
+        e0 = np.asarray(e0, float)
         xi_ref = self._xi_ref(ref)
-        lba, uba = np.zeros(len(self._rows)), np.zeros(len(self._rows))
-        for r, row in enumerate(self._rows):
-            i = row % n
-            lo, hi = self.state_bounds[self.state_names[i]]
-            origin = self._origin(self.state_names[i]) + xi_ref[i]
-            lba[r], uba[r] = lo - origin - free[row], hi - origin - free[row]
-        args = {"h": self._H, "g": g, "a": self._A, "lba": lba, "uba": uba, "lbx": lbx, "ubx": ubx}
-        if self._warm is not None:
-            args["x0"], args["lam_x0"], args["lam_a0"] = self._warm
+        lba, uba = self._row_bounds(e0, xi_ref)
+        g = np.r_[self._Mg @ e0, self._g_s]
+        nr = lba.size
         t0 = _time.perf_counter()
-        sol = self._solver(**args)
+        args = {"h": self._Hd, "g": g, "a": self._Ad, "lba": lba, "uba": uba, "lbx": self._lbx, "ubx": self._ubx}
+        if self._warm is not None:
+            args["x0"], args["lam_a0"], args["lam_x0"] = self._warm[0], self._warm[1][:nr], self._warm[1][nr:]
+        sol = self._qp(**args)
+        w = np.asarray(sol["x"]).reshape(-1)
+        y_rows, y_x = np.asarray(sol["lam_a"]).reshape(-1), np.asarray(sol["lam_x"]).reshape(-1)
+        st = self._qp.stats()
+        ok, status = bool(st.get("success", False)), st.get("return_status", "failure")
         dt = _time.perf_counter() - t0
         self.solve_times.append(dt)
-        stats = self._solver.stats()
-        z = np.asarray(sol["x"]).reshape(-1)
-        viol = 0.0
-        if np.all(np.isfinite(z)):
-            viol = max(np.max(lbx - z, initial=0), np.max(z - ubx, initial=0))
-            if self._rows:
-                az = self._Gam[self._rows] @ z
-                viol = max(viol, np.max(lba - az, initial=0), np.max(az - uba, initial=0))
-        if not stats.get("success", False) or not np.all(np.isfinite(z)) or viol > 1e-6:
-            raise ControlError(f"MPC infeasible at t = {t:.6g} s: {self.solver_name} returned "
-                               f"{stats.get('return_status', 'failure')!r}")
-        U = z.reshape(N, m)
-        Us = np.vstack([U[1:], U[-1:]])              # warm start: shifted by one step
-        self._warm = (Us.reshape(-1), np.asarray(sol["lam_x"]).reshape(-1), np.asarray(sol["lam_a"]).reshape(-1))
-        cost = float(0.5 * z @ self._H_np @ z + g @ z + free @ self._Qbar @ free + e0 @ self.Q @ e0)
-        active = int(np.sum(np.isclose(z, lbx, atol=1e-7) | np.isclose(z, ubx, atol=1e-7)))
-        self.last_internals = np.array([cost, dt, active], float)
-        return U
+        viol = np.inf
+        if w.size == nU + self._ns and np.all(np.isfinite(w)):
+            aw = self._Arows @ w
+            scale = 1.0 + np.max(np.abs(aw), initial=0.0)
+            viol = max(np.max(lba - aw, initial=0), np.max(aw - uba, initial=0), np.max(self._lbx - w, initial=0),
+                       np.max(w - self._ubx, initial=0)) / scale
+        if not ok or viol > 1e-3:
+            raise ControlError(f"MPC infeasible at t = {t:.6g} s: {self.solver_name} returned {status!r}")
+        self._warm = (self._shift(w, self._col_blocks, N),
+                      np.r_[self._shift(y_rows, self._row_blocks, N), self._shift(y_x, self._col_blocks, N)])
+        dU = np.clip(w[:nU], self._lo_u, self._hi_u)     # the hard input bounds exactly (an iterative solver: to its tolerance)
+        s = w[nU:]
+        cost = float(0.5 * w @ self._H @ w + g @ w + e0 @ self._Mc @ e0 + e0 @ self.Q @ e0)
+        active = int(np.sum(np.isclose(dU, self._lo_u, atol=1e-6) | np.isclose(dU, self._hi_u, atol=1e-6)))
+        self.last_internals = np.array([cost, dt, active, float(np.max(s, initial=0.0))], float)
+        return dU.reshape(N, m)
 
     def _xi_ref(self, ref) -> np.ndarray:
         """Reference offsets in ξ: absolute state values minus the operating point (rotation errors as offsets)."""
         xi = np.zeros(self.n)
-        for k, name in enumerate(self.reference_names):
-            xi[self.state_names.index(name)] = ref[k] - self._origin(name)
+        if self.reference_names:
+            if self._qp is None:
+                self._build()
+            xi[self._ref_pos] = np.asarray(ref, float) - self._ref_origin
         return xi
 
     def _origin(self, name: str) -> float:

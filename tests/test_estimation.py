@@ -265,3 +265,30 @@ def test_complementary_filter_steady_error_from_gyro_bias_is_bias_over_crossover
     err = run["est.base.roll"][-1] - run["base.roll"][-1]
     assert err == pytest.approx(b * (1 - crossover * T) / crossover, rel=1e-3)
     assert abs(run["base.roll"][-1]) < 1e-12                      # the truth stays level
+
+
+def test_delayed_gps_is_compared_with_the_estimate_of_its_sample_time(slider):
+    """A cart coasting at 1 m/s (x = t), a GPS whose reading arrives 3 filter periods (0.3 s) late,
+    y_k = (t_k − 0.3, 0, 0, 1, 0, 0), an exact model (Q = 0) and an exact initial estimate: with the
+    delay the reading is compared with the buffered estimate of its sample time, every innovation is
+    0 and the estimate stays x̂ = t; treated as current (no delay) each innovation is −0.3 m."""
+    model, lin = slider
+    suite = SensorSuite(model, [{"type": "gps", "name": "gps", "rate_hz": 10, "latency": 0.3, "noise_std": 0.01}])
+    T = 0.1
+    for delay in (3, 0):
+        kf = KalmanFilter(lin, suite, period=T, Q=[0.0, 0.0], P0=1e-12)
+        kf.set_delays([delay])
+        step = kf.step_function()
+        z = kf.initial_state(np.array([0.0, 1.0]))
+        worst_err, worst_nis = 0.0, 0.0
+        for k in range(1, 21):
+            t = k * T
+            y = np.array([t - 0.3, 0.0, 0.0, 1.0, 0.0, 0.0])
+            z, xhat, _P, nis = (np.asarray(v).reshape(-1) for v in step(z, t, [0.0], y, [float(k >= 3)], kf.p))
+            worst_err = max(worst_err, abs(xhat[0] - t))
+            if k >= 3:
+                worst_nis = max(worst_nis, float(nis[0]))
+        if delay:
+            assert worst_err < 1e-12 and worst_nis < 1e-18
+        else:
+            assert worst_nis > 0.3**2 / 0.01**2 * 0.5              # (0.3 m)² / σ², P ≈ 0

@@ -229,7 +229,6 @@ class LinearMPC:
         self._col_blocks = [m]                  # per-step blocks of w (the slacks follow), for the shifted warm start
         self._row_blocks = [nb, nb] if soft else [nb] if nb else []
         lba, uba = self._row_bounds(np.zeros(n), np.zeros(n))
-        g = np.r_[np.zeros(nU), self._g_s]
         import casadi as ca
         opts = {"error_on_fail": False}
         opts.update(_SOLVER_DEFAULTS.get(self.solver_name, {}))

@@ -32,6 +32,7 @@ import numpy as np
 
 from ..errors import SpecError
 from ..mbd.rotations import quat_to_rotation, rotation_to_euler_zyx
+from .delayed import DelayedMeasurements
 
 __all__ = ["ComplementaryFilter"]
 
@@ -56,7 +57,7 @@ def _wrap(a):
     return ca.atan2(ca.sin(a), ca.cos(a))
 
 
-class ComplementaryFilter:
+class ComplementaryFilter(DelayedMeasurements):
     """See the module docstring.
 
     Parameters
@@ -107,14 +108,6 @@ class ComplementaryFilter:
         self.delays = [0] * len(self.sensor_names)
         self._fn = None
 
-    def set_delays(self, delays) -> None:
-        self.delays = [int(d) for d in delays]
-        self._fn = None
-
-    @property
-    def depth(self) -> int:
-        return max(self.delays, default=0)
-
     @property
     def nz(self) -> int:
         return 9 * (1 + self.depth)
@@ -149,11 +142,9 @@ class ComplementaryFilter:
         t, u, p = ca.SX.sym("t"), ca.SX.sym("u", m.nu), ca.SX.sym("p", m.np)
         y = ca.SX.sym("y", self.suite.ny)
         avail = ca.SX.sym("avail", len(self.sensor_names))
-        D = self.depth
         e, pos, vel = z[0:3], z[3:6], z[6:9]
-        past = [z[9 * (k + 1): 9 * (k + 2)] for k in range(D)]
+        past = self.past_blocks(z, 9, 9)
         flag = dict(zip(self.sensor_names, [avail[i] for i in range(len(self.sensor_names))]))
-        delay = dict(zip(self.sensor_names, self.delays))
         w = y[self._slice("gyro")]
         f = y[self._slice("accelerometer")]
         g = m.functions["kinematics"](t, ca.DM(self.x_ref), u, p)[-1]
@@ -183,8 +174,8 @@ class ComplementaryFilter:
         k1, k2 = 2 * self.zeta * self.wp, self.wp ** 2
 
         def at_sample(name):
-            d = delay[name]
-            return (pos, vel) if d == 0 else (past[d - 1][3:6], past[d - 1][6:9])
+            s = self.at_sample(self.sensor_names.index(name), z[0:9], past)
+            return s[3:6], s[6:9]
         if self.roles["gps"]:
             name = self.roles["gps"]
             Tg = self.suite.sensor(name).period
@@ -205,7 +196,7 @@ class ComplementaryFilter:
             pos_p[2] = pos_p[2] + a * k1 * Tb * dz
             vel_p[2] = vel_p[2] + a * k2 * Tb * dz
         cur = ca.vertcat(e_new, pos_p, vel_p)
-        z_next = ca.vertcat(cur, *([cur] + past[:-1] if D else []))
+        z_next = ca.vertcat(cur, *self.rolled(cur, past))
         # full-state estimate
         xh = [ca.DM(self.x_ref)[i] for i in range(m.nx)]
         qi = self.qi

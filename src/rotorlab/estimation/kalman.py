@@ -53,6 +53,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import DimensionError, SpecError
+from .delayed import DelayedMeasurements
 from .manifold import chart
 
 __all__ = ["KalmanFilter", "ExtendedKalmanFilter", "UnscentedKalmanFilter", "discretize", "kalman_update"]
@@ -99,7 +100,7 @@ def _wrap_mask(suite, idx) -> np.ndarray:
     return np.asarray(kinds, bool)[idx]
 
 
-class _Filter:
+class _Filter(DelayedMeasurements):
     """Shared state layout z = [x̂ (nx or n); vec(P); past estimates for delayed sensors].
 
     The filter algebra is CasADi SX (scalar code: fast, and small enough for gcc at the state sizes
@@ -125,15 +126,6 @@ class _Filter:
         self.p = model.parameters(p)
         self.delays = [0] * len(self.sensor_names)
         self._fn = None
-
-    # the closed loop sets the delays (in filter periods) before building
-    def set_delays(self, delays: Sequence[int]) -> None:
-        self.delays = [int(d) for d in delays]
-        self._fn = None
-
-    @property
-    def depth(self) -> int:
-        return max(self.delays, default=0)
 
     @property
     def nx_hat(self) -> int:
@@ -171,7 +163,7 @@ class _Filter:
 
     def _build(self) -> ca.Function:
         m = self.model
-        nxh, n, D = self.nx_hat, self.n, self.depth
+        nxh, n = self.nx_hat, self.n
         S = self.sym
         z = S.sym("z", self.nz)
         t, u, p = S.sym("t"), S.sym("u", m.nu), S.sym("p", m.np)
@@ -179,22 +171,21 @@ class _Filter:
         avail = S.sym("avail", len(self.sensor_names))
         xs = z[:nxh]
         P = ca.reshape(z[nxh:nxh + n * n], n, n)
-        past = [z[nxh + n * n + nxh * k: nxh + n * n + nxh * (k + 1)] for k in range(D)]   # past[k]: k+1 periods ago
+        past = self.past_blocks(z, nxh + n * n, nxh)      # past[k]: k+1 periods ago
         xs, P = self._predict_expr(xs, P, t - self.period, u, p)
         nis = []
         for j in range(len(self.sensor_names)):
             d = self.delays[j]
-            x_meas = xs if d == 0 else past[d - 1] if d - 1 < len(past) else xs
             # the state at the sample time was the estimate after the predict of that step: past[d-1]
             # holds the estimate d periods before the current predict, i.e. at t - d T
+            x_meas = self.at_sample(j, xs, past)
             dx, P_new, nis_j = self._update_expr(j, xs, x_meas, P, y[self.indices[j].tolist()], t - d * self.period,
                                                  u, p)
             a = avail[j]
             xs = ca.if_else(a > 0.5, self._apply(xs, dx), xs)
             P = ca.if_else(a > 0.5, P_new, P)
             nis.append(ca.if_else(a > 0.5, nis_j, np.nan))
-        buf = [xs] + past[:-1] if D else []
-        z_next = ca.vertcat(xs, ca.vec(P), *buf)
+        z_next = ca.vertcat(xs, ca.vec(P), *self.rolled(xs, past))
         xhat = self.full_estimate(xs)
         nis = ca.vertcat(*nis) if nis else S(0, 1)
         return ca.Function(f"{self.kind}_step", [z, t, u, y, avail, p], [z_next, xhat, ca.vec(P), nis],

@@ -104,9 +104,10 @@ def main() -> None:
     print("filter step cost (compiled, one predict + all updates), intermeshing-quadrotor-disc:")
     for label, us in filter_costs():
         print(f"  {label:45s} {us:9.1f} us")
-    med, worst, n = mpc_solve_times(duration=0.5 if args.quick else None)
-    print(f"MPC (im-mpc-ekf, 12 states, 4 inputs, N = 25): QP solve median {med:.2f} ms, worst {worst:.2f} ms "
-          f"over {n} steps")
+    for name, label in (("im-mpc-ekf", "12 states, 4 inputs, N = 25, input bounds"),
+                        ("srh-mpc-kf", "15 states, 4 inputs, N = 50, input and soft speed bounds")):
+        med, worst, n = mpc_solve_times(name, duration=0.5 if args.quick else None)
+        print(f"MPC ({name}, {label}): QP solve median {med:.2f} ms, worst {worst:.2f} ms over {n} steps")
     print("real-time factor (simulated time / loop time; first run includes graph building and gcc):")
     for row in scenario_runs(args.scenarios, duration):
         target = TARGETS.get(row["scenario"])

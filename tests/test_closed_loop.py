@@ -16,7 +16,14 @@ import pytest
 
 import rotorlab
 from rotorlab.analysis import linearize
-from rotorlab.control import LQR, LinearMPC, PIDController, pd_gains_second_order, second_order_overshoot
+from rotorlab.control import (
+    LQR,
+    GainScheduledController,
+    LinearMPC,
+    PIDController,
+    pd_gains_second_order,
+    second_order_overshoot,
+)
 from rotorlab.control.closed_loop import PythonController, fly
 from rotorlab.errors import ControlError, SpecError
 from rotorlab.estimation import chart
@@ -279,3 +286,43 @@ def test_rate_loop_design_takes_its_loops_and_the_old_name_still_works(body):
               dt=0.005)
     # discrete closed loop of the held command: ω⁺ = (1 − K B T) ω = (1 − 0.1) ω per 5 ms step
     assert run["base.wx"][10] == pytest.approx(0.5 * 0.9**10, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def pendulum():
+    return rotorlab.load(str(DATA / "inverted-pendulum.yaml"))
+
+
+def test_gain_schedule_holds_a_pendulum_where_a_single_point_design_falls(pendulum):
+    """Inverted pendulum I θ'' = m g l sin θ + τ (m = 1 kg, l = 0.5 m, I = 0.26 kg m²), trimmed at
+    θ₀ ∈ {0, 0.6, 1.2} rad by τ₀ = −m g l sin θ₀. Linearised: δθ'' = (m g l cos θ₀ / I) δθ + δτ / I, so
+    upright holds only if the angle gain k_p > m g l = 4.90 N m/rad (I θ'' = (m g l − k_p) θ − k_d θ').
+    With an expensive control (R = 50) the LQR at 1.2 rad has k_p < m g l: flown from 1.2 rad to upright
+    (a 4 s ramp of the reference) it falls; the schedule over the three points (blended by θ) arrives
+    and holds upright. At its design points the schedule's weights select the local design."""
+    m = pendulum
+    mgl = 1.0 * 9.80665 * 0.5
+    assert np.allclose(linearize(m, m.default_state()).A, [[0, 1], [mgl / 0.26, 0]], rtol=1e-12)
+    points = [0.0, 0.6, 1.2]
+    designs = []
+    for th in points:
+        lin_i = linearize(m, m.make_state({"hinge.angle": th}), np.array([-mgl * math.sin(th)]))
+        designs.append(LQR(lin_i, Q=[1.0, 0.1], R=50.0, period=0.01, discrete=True, references=["hinge.angle"]))
+    assert designs[-1].K[0, 0] < mgl < designs[0].K[0, 0]
+    sched = GainScheduledController(designs, points, signal="hinge.angle")
+    sched.bind(m)
+    for i, th in enumerate(points):
+        w = [float(v) for v in sched.weights(th)]
+        assert w == [1.0 if j == i else 0.0 for j in range(3)]
+
+    def ramp(t):
+        return 1.2 * max(0.0, 1.0 - t / 4.0)
+    x0 = m.make_state({"hinge.angle": 1.2})
+    single = LQR(designs[-1].lin, Q=[1.0, 0.1], R=50.0, period=0.01, discrete=True, references=["hinge.angle"])
+    runs = {name: fly(m, 7.0, controller=c, reference={"hinge.angle": ramp}, x0=x0, dt=0.01, compiled=False)
+            for name, c in (("scheduled", sched), ("single", single))}
+    th_s, th_1 = runs["scheduled"]["hinge.angle"], runs["single"]["hinge.angle"]
+    t = runs["scheduled"].time
+    assert np.max(np.abs(th_s[t >= 6.0])) < 0.02                     # upright, held
+    assert np.max(np.abs(th_s - [ramp(v) for v in t])) < 0.3
+    assert np.max(np.abs(th_1)) > 1.5                                 # fell past horizontal

@@ -1,8 +1,8 @@
 """rotorlab.control: discrete controllers on the model's graph.
 
 ``PIDController`` (filtered derivative, back-calculation anti-windup, cascades), ``LQR``
-(continuous/discrete Riccati on ``linearize``), ``GainScheduledController``, ``LinearMPC`` (bounded
-QP, OSQP), ``RateFeedbackController`` and ``rate_feedback_gains`` (seed 000's gyro loops).
+(continuous/discrete Riccati on ``linearize``), ``GainScheduledController``, ``LinearMPC`` (hard input
+and soft state bounds, condensed QP, DAQP), ``RateFeedbackController`` and ``rate_feedback_gains`` (seed 000's gyro loops).
 Flown by :func:`rotorlab.control.closed_loop.fly`.
 """
 

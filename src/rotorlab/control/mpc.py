@@ -23,9 +23,9 @@ The QP is condensed onto the inputs and slacks (e = Φ e₀ + Γ δU): its matri
 each period only vectors change (the linear cost 2 Γᵀ Q̄ Φ e₀ and the state rows' bounds). It is
 solved by ``casadi.conic`` with DAQP [3] by default (a dual active-set solver for small dense QPs:
 exact, no tolerance to tune); the previous solution shifted by one step is passed as the initial
-guess (used by the solvers that warm-start, qpOASES and OSQP). Any other conic plugin can be chosen (``qpoases``, ``osqp`` at eps 1e-5 with polishing, ``qrqp``,
-``proxqp``; ``solver_options`` are passed to it). Measured on srh-mpc-kf (N = 50, 4 inputs, 15
-states), see docs/closed-loop.md. A solve that fails raises :class:`~rotorlab.errors.ControlError`
+guess (used by the solvers that warm-start, qpOASES and OSQP). Any other conic plugin can be chosen
+(``qpoases``, ``osqp`` at eps 1e-5 with polishing, ``qrqp``, ``proxqp``; ``solver_options`` are
+passed to it); solve times in docs/closed-loop.md. A solve that fails raises :class:`~rotorlab.errors.ControlError`
 with the time (the closed loop then stops and keeps the run).
 
 References

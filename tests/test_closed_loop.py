@@ -20,6 +20,7 @@ from rotorlab.control import (
     LQR,
     GainScheduledController,
     LinearMPC,
+    NonlinearMPC,
     PIDController,
     pd_gains_second_order,
     second_order_overshoot,
@@ -345,3 +346,26 @@ def test_gain_schedule_holds_a_pendulum_where_a_single_point_design_falls(pendul
     assert np.max(np.abs(th_s[t >= 6.0])) < 0.02                     # upright, held
     assert np.max(np.abs(th_s - [ramp(v) for v in t])) < 0.3
     assert np.max(np.abs(th_1)) > 1.5                                 # fell past horizontal
+
+
+def test_nmpc_equals_linear_mpc_on_a_linear_plant_and_keeps_its_bounds(slider):
+    """The cart ẍ = F/m is linear, so multiple shooting on its RK4 graph (exact for it: ẍ is constant over
+    a step) with the same Q, R and Riccati terminal cost as the linear MPC solves the same problem: with
+    no bound active the first moves agree to IPOPT's tolerance. With |F| ≤ 0.5 N and ẋ ≤ 0.4 m/s (hard)
+    in a 2 m step, both bounds become active and neither is violated."""
+    model, lin = slider
+    kw = dict(Q=[4.0, 0.5], R=0.2, period=0.1, horizon=12, references=["rail.position"])
+    nmpc = NonlinearMPC(model, lin, **kw, solver_options={"ipopt.tol": 1e-12})
+    mpc = LinearMPC(lin, **kw)
+    mpc.bind(model)
+    for x in ([0.3, -0.2], [-1.0, 0.5]):
+        u_n, u_l = nmpc.step(0.0, np.array(x), [0.5]), mpc.step(0.0, np.array(x), [0.5])
+        assert u_n[0] == pytest.approx(u_l[0], abs=1e-6)
+    bounded = NonlinearMPC(model, lin, **kw, input_bounds={"force": (-0.5, 0.5)},
+                           state_bounds={"rail.position_rate": (-0.4, 0.4)})
+    run = fly(model, 4.0, controller=bounded, reference={"rail.position": 2.0}, compiled=False, dt=0.1)
+    assert run.success, run.message
+    f, v = run["input.force"], run["rail.position_rate"]
+    assert np.max(np.abs(f)) <= 0.5 + 1e-12 and np.max(f) > 0.5 - 1e-6          # active, never beyond
+    assert np.max(v) <= 0.4 + 1e-6 and np.max(v) > 0.4 - 1e-3
+    assert len(bounded.solve_times) == 40 and np.nanmax(run["ctrl.nmpc.iterations"]) < 100

@@ -11,7 +11,7 @@ A scenario (YAML or JSON) is flown by :func:`run_scenario` (``rotorlab fly VEHIC
                                 # vehicle's initial state and inputs (trim: the hover trim from them)
     sensors: [{type: rate_gyro, name: gyro, rate_hz: 100, noise_std: 0.002}, ...]
     estimator: {type: kf | ekf | ukf | complementary, rate_hz: 100, ...}
-    controller: {type: lqr | mpc | pid | rate_feedback, rate_hz: 50, ...}
+    controller: {type: lqr | mpc | nmpc | pid | rate_feedback, rate_hz: 50, ...}
     feedback: estimate          # or truth
     reference:                  # per controller reference
       base.x: {type: step, time: 5.0, value: 2.0}
@@ -21,7 +21,7 @@ A scenario (YAML or JSON) is flown by :func:`run_scenario` (``rotorlab fly VEHIC
 
 Controllers and estimators are designed on the vehicle *without* the scenario's wind, linearised at
 the operating point (``linearize``; every preset starts at its hover trim). Fields of each type are
-the keyword arguments of :class:`~rotorlab.control.LQR`, :class:`~rotorlab.control.LinearMPC`,
+the keyword arguments of :class:`~rotorlab.control.LQR`, :class:`~rotorlab.control.LinearMPC`, :class:`~rotorlab.control.NonlinearMPC`,
 :class:`~rotorlab.control.PIDController`, :class:`~rotorlab.control.RateFeedbackController`
 (``poles`` and ``loops`` design the gains with :func:`~rotorlab.control.rate_feedback_gains`),
 :class:`~rotorlab.estimation.KalmanFilter`, :class:`~rotorlab.estimation.ExtendedKalmanFilter`,
@@ -163,7 +163,7 @@ def build_scenario(scenario: ScenarioSpec, vehicle: str | None = None) -> dict:
     from ..analysis import linearize
     from ..estimation import ComplementaryFilter, ExtendedKalmanFilter, KalmanFilter, SensorSuite, UnscentedKalmanFilter
     from ..sim.scenarios import with_wind
-    from . import LQR, LinearMPC, PIDController, RateFeedbackController, rate_feedback_gains
+    from . import LQR, LinearMPC, NonlinearMPC, PIDController, RateFeedbackController, rate_feedback_gains
     name = vehicle or scenario.vehicle
     if not name:
         raise SpecError("scenario: no vehicle (give VEHICLE or the scenario's vehicle field)")
@@ -205,17 +205,21 @@ def build_scenario(scenario: ScenarioSpec, vehicle: str | None = None) -> dict:
     kind = cfg.pop("type", None)
     period = _period(cfg, "controller")
     refs = list(scenario.reference)
-    if kind in ("lqr", "mpc"):
+    if kind in ("lqr", "mpc", "nmpc"):
         sub = cfg.get("states") or list(lin.state_names)
         for key, names in (("Q", sub), ("R", cfg.get("inputs") or list(lin.input_names))):
             if key not in cfg:
                 raise SpecError(f"controller.{key}: required for {kind}")
             cfg[key] = _weights(cfg[key], names, f"controller.{key}")
-        cls = LQR if kind == "lqr" else LinearMPC
         for key in ("input_bounds", "state_bounds", "limits"):
             if key in cfg:
                 cfg[key] = {k: tuple(v) for k, v in cfg[key].items()}
-        ctrl = cls(lin, period=period, references=refs, **cfg)
+        if kind == "nmpc":
+            if "states" in cfg:
+                raise SpecError("controller.states: the nonlinear MPC predicts every state of the vehicle")
+            ctrl = NonlinearMPC(design, lin, period=period, references=refs, **cfg)
+        else:
+            ctrl = (LQR if kind == "lqr" else LinearMPC)(lin, period=period, references=refs, **cfg)
         signals = {r: r for r in refs}
     elif kind == "pid":
         ctrl = PIDController(design, cfg.pop("loops", []), period=period, u_trim=u_op, references=refs, **cfg)
@@ -233,7 +237,7 @@ def build_scenario(scenario: ScenarioSpec, vehicle: str | None = None) -> dict:
         ctrl = RateFeedbackController(design, design_, period=period, u_trim=u_op, **cfg)
         signals = {}
     else:
-        raise SpecError(f"controller.type: expected lqr, mpc, pid or rate_feedback, got {kind!r}")
+        raise SpecError(f"controller.type: expected lqr, mpc, nmpc, pid or rate_feedback, got {kind!r}")
 
     reference = {}
     for rname, spec in scenario.reference.items():

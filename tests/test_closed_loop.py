@@ -16,7 +16,15 @@ import pytest
 
 import rotorlab
 from rotorlab.analysis import linearize
-from rotorlab.control import LQR, LinearMPC, PIDController, pd_gains_second_order, second_order_overshoot
+from rotorlab.control import (
+    LQR,
+    GainScheduledController,
+    LinearMPC,
+    NonlinearMPC,
+    PIDController,
+    pd_gains_second_order,
+    second_order_overshoot,
+)
 from rotorlab.control.closed_loop import PythonController, fly
 from rotorlab.errors import ControlError, SpecError
 from rotorlab.estimation import chart
@@ -126,8 +134,7 @@ def test_mpc_infeasible_at_start_and_in_flight(body, lin):
     cart past what |fx| <= 0.5 N can stop before x = 1 m): the run stops, keeps what it computed and
     reports the time."""
     mpc = LinearMPC(lin, Q=1.0, R=1.0, period=0.1, horizon=10, inputs=["fx"], states=["base.x", "base.vx"],
-                    input_bounds={"fx": (-0.5, 0.5)},
-                    state_bounds={"base.x": (-1.0, 1.0)})
+                    input_bounds={"fx": (-0.5, 0.5)}, state_bounds={"base.x": (-1.0, 1.0)}, state_bound_penalty=None)
     with pytest.raises(ControlError, match=r"MPC infeasible at t = 0 s.*at the start"):
         fly(body, 1.0, controller=mpc, x0=body.make_state({"base.z": -10.0, "base.x": 3.0}), compiled=False, dt=0.1)
 
@@ -146,6 +153,48 @@ def test_mpc_infeasible_at_start_and_in_flight(body, lin):
     t_fail = float(run.message.split("t = ")[1].split(" s")[0])
     assert 0.5 < t_fail < 5.0 and run.time[-1] == pytest.approx(t_fail - 0.1)
     assert np.all(np.isfinite(run["base.x"]))
+
+
+def test_soft_state_bounds_keep_flying_and_report_the_violation(body, lin):
+    """The same fault with the bound soft (exact penalty): every QP stays feasible, the flight completes,
+    the cart passes x = 1 m (it cannot stop: after 0.5 s the net force is >= 1.5 N forward), and the
+    violation is reported by the slack and by the summary, matching the truth's own excess."""
+    mpc = LinearMPC(lin, Q=1.0, R=1.0, period=0.1, horizon=10, inputs=["fx"], states=["base.x", "base.vx"],
+                    input_bounds={"fx": (-0.5, 0.5)}, state_bounds={"base.x": (-1.0, 1.0)})
+    mpc.bind(body)
+
+    class Faulty:
+        period = 0.1
+        state_bounds = mpc.state_bounds
+        internal_names = mpc.internal_names
+
+        def step(self, t, x):
+            u = mpc.step(t, x)
+            if t >= 0.5:
+                u[0] += 2.0
+            self.last_internals = mpc.last_internals
+            return u
+    run = fly(body, 3.0, controller=Faulty(), compiled=False, dt=0.1)
+    assert run.success, run.message
+    excess = np.max(run["base.x"]) - 1.0
+    assert excess > 0.5                                   # x > 1.5 m: a hard bound could not have been held
+    assert np.nanmax(run["ctrl.mpc.slack"]) > 0.5         # the predicted violation
+    assert run.summary()["bounds"]["base.x"]["max_violation"] == pytest.approx(excess, rel=1e-12)
+    assert np.all(np.abs(run["input.fx"] - np.where(run.time >= 0.5, 2.0, 0.0)) <= 0.5 + 1e-9)   # inputs stay hard
+
+
+def test_soft_bounds_with_a_large_penalty_equal_the_hard_solution(body, lin):
+    """Exact penalty: where the hard-constrained problem is feasible (the bounded step of the test above,
+    speed bound active), the soft problem with ρ = 1e4 has zero slack and the same commands."""
+    kw = dict(Q={"base.x": 5.0, "base.vx": 0.1}, R=0.05, period=0.05, horizon=30, inputs=["fx"],
+              states=["base.x", "base.vx"], input_bounds={"fx": (-0.6, 0.6)}, state_bounds={"base.vx": (-0.8, 0.8)},
+              references=["base.x"])
+    runs = [fly(body, 3.0, controller=LinearMPC(lin, **kw, state_bound_penalty=pen), reference={"base.x": 4.0},
+                compiled=False, dt=0.05) for pen in (None, 1e4)]
+    assert all(r.success for r in runs)
+    assert np.max(runs[0]["base.vx"]) > 0.8 - 1e-6                       # the bound is active
+    assert np.nanmax(np.abs(runs[1]["ctrl.mpc.slack"])) < 1e-9
+    assert np.allclose(runs[0]["input.fx"], runs[1]["input.fx"], atol=1e-7, rtol=0)
 
 
 def test_pid_step_response_meets_the_designed_overshoot_and_settling_time(slider):
@@ -257,3 +306,66 @@ def test_rate_loop_design_takes_its_loops_and_the_old_name_still_works(body):
               dt=0.005)
     # discrete closed loop of the held command: ω⁺ = (1 − K B T) ω = (1 − 0.1) ω per 5 ms step
     assert run["base.wx"][10] == pytest.approx(0.5 * 0.9**10, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def pendulum():
+    return rotorlab.load(str(DATA / "inverted-pendulum.yaml"))
+
+
+def test_gain_schedule_holds_a_pendulum_where_a_single_point_design_falls(pendulum):
+    """Inverted pendulum I θ'' = m g l sin θ + τ (m = 1 kg, l = 0.5 m, I = 0.26 kg m²), trimmed at
+    θ₀ ∈ {0, 0.6, 1.2} rad by τ₀ = −m g l sin θ₀. Linearised: δθ'' = (m g l cos θ₀ / I) δθ + δτ / I, so
+    upright holds only if the angle gain k_p > m g l = 4.90 N m/rad (I θ'' = (m g l − k_p) θ − k_d θ').
+    With an expensive control (R = 50) the LQR at 1.2 rad has k_p < m g l: flown from 1.2 rad to upright
+    (a 4 s ramp of the reference) it falls; the schedule over the three points (blended by θ) arrives
+    and holds upright. At its design points the schedule's weights select the local design."""
+    m = pendulum
+    mgl = 1.0 * 9.80665 * 0.5
+    assert np.allclose(linearize(m, m.default_state()).A, [[0, 1], [mgl / 0.26, 0]], rtol=1e-12)
+    points = [0.0, 0.6, 1.2]
+    designs = []
+    for th in points:
+        lin_i = linearize(m, m.make_state({"hinge.angle": th}), np.array([-mgl * math.sin(th)]))
+        designs.append(LQR(lin_i, Q=[1.0, 0.1], R=50.0, period=0.01, discrete=True, references=["hinge.angle"]))
+    assert designs[-1].K[0, 0] < mgl < designs[0].K[0, 0]
+    sched = GainScheduledController(designs, points, signal="hinge.angle")
+    sched.bind(m)
+    for i, th in enumerate(points):
+        w = [float(v) for v in sched.weights(th)]
+        assert w == [1.0 if j == i else 0.0 for j in range(3)]
+
+    def ramp(t):
+        return 1.2 * max(0.0, 1.0 - t / 4.0)
+    x0 = m.make_state({"hinge.angle": 1.2})
+    single = LQR(designs[-1].lin, Q=[1.0, 0.1], R=50.0, period=0.01, discrete=True, references=["hinge.angle"])
+    runs = {name: fly(m, 7.0, controller=c, reference={"hinge.angle": ramp}, x0=x0, dt=0.01, compiled=False)
+            for name, c in (("scheduled", sched), ("single", single))}
+    th_s, th_1 = runs["scheduled"]["hinge.angle"], runs["single"]["hinge.angle"]
+    t = runs["scheduled"].time
+    assert np.max(np.abs(th_s[t >= 6.0])) < 0.02                     # upright, held
+    assert np.max(np.abs(th_s - [ramp(v) for v in t])) < 0.3
+    assert np.max(np.abs(th_1)) > 1.5                                 # fell past horizontal
+
+
+def test_nmpc_equals_linear_mpc_on_a_linear_plant_and_keeps_its_bounds(slider):
+    """The cart ẍ = F/m is linear, so multiple shooting on its RK4 graph (exact for it: ẍ is constant over
+    a step) with the same Q, R and Riccati terminal cost as the linear MPC solves the same problem: with
+    no bound active the first moves agree to IPOPT's tolerance. With |F| ≤ 0.5 N and ẋ ≤ 0.4 m/s (hard)
+    in a 2 m step, both bounds become active and neither is violated."""
+    model, lin = slider
+    kw = dict(Q=[4.0, 0.5], R=0.2, period=0.1, horizon=12, references=["rail.position"])
+    nmpc = NonlinearMPC(model, lin, **kw, solver_options={"ipopt.tol": 1e-12})
+    mpc = LinearMPC(lin, **kw)
+    mpc.bind(model)
+    for x in ([0.3, -0.2], [-1.0, 0.5]):
+        u_n, u_l = nmpc.step(0.0, np.array(x), [0.5]), mpc.step(0.0, np.array(x), [0.5])
+        assert u_n[0] == pytest.approx(u_l[0], abs=1e-6)
+    bounded = NonlinearMPC(model, lin, **kw, input_bounds={"force": (-0.5, 0.5)},
+                           state_bounds={"rail.position_rate": (-0.4, 0.4)})
+    run = fly(model, 4.0, controller=bounded, reference={"rail.position": 2.0}, compiled=False, dt=0.1)
+    assert run.success, run.message
+    f, v = run["input.force"], run["rail.position_rate"]
+    assert np.max(np.abs(f)) <= 0.5 + 1e-12 and np.max(f) > 0.5 - 1e-6          # active, never beyond
+    assert np.max(v) <= 0.4 + 1e-6 and np.max(v) > 0.4 - 1e-3
+    assert len(bounded.solve_times) == 40 and np.nanmax(run["ctrl.nmpc.iterations"]) < 100

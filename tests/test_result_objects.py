@@ -69,3 +69,10 @@ def test_rotor_performance_is_a_result_with_a_dataframe_and_a_plot(tmp_path):
     assert df.attrs["units"]["power"] == "W" and df.attrs["rotor"] == "harrington-rotor-2"
     out = res.plot(tmp_path / "h2.png")
     assert (tmp_path / "h2.png").stat().st_size > 0 and out is not None
+    # the same table as an xarray Dataset, written to NetCDF and read back: the identity still holds
+    import xarray as xr
+    ds = res.to_xarray()
+    assert ds["power"].attrs["units"] == "W" and ds.attrs["rotor"] == "harrington-rotor-2"
+    ds.to_netcdf(tmp_path / "h2.nc")
+    back = xr.load_dataset(tmp_path / "h2.nc")
+    np.testing.assert_allclose(back["FM"], back["CT"] ** 1.5 / (math.sqrt(2) * back["CP"]), rtol=1e-12)

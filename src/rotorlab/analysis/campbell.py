@@ -18,12 +18,13 @@ from ..errors import SpecError
 from ..mbd.beam_modes import BeamProperties, beam_modes
 from ..spec.flexible import FlexibleBodySpec
 from ..spec.vehicle import VehicleSpec
+from ..tables import TableResult
 
 __all__ = ["CampbellDiagram", "campbell_diagram", "spinning_bodies"]
 
 
 @dataclass(frozen=True)
-class CampbellDiagram:
+class CampbellDiagram(TableResult):
     """Modal frequencies [Hz] (one array per ``body.mode``) over ``rotor_speeds`` [rad/s]."""
 
     vehicle: str

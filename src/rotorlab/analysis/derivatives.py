@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SpecError
+from ..tables import TableResult
 
 __all__ = ["StabilityDerivatives", "stability_derivatives", "euler_rate_matrix"]
 
@@ -48,7 +49,7 @@ def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class StabilityDerivatives:
+class StabilityDerivatives(TableResult):
     """The derivative matrices of one free joint, Euler-angle states.
 
     Attributes

@@ -27,6 +27,7 @@ import numpy as np
 
 from .. import _compat
 from ..errors import DimensionError, SpecError
+from ..tables import TableResult
 from .linearization import LinearModel
 
 __all__ = ["BodeData", "bode", "default_frequencies", "chirp", "chirp_frequency", "SineSweep",
@@ -34,7 +35,7 @@ __all__ = ["BodeData", "bode", "default_frequencies", "chirp", "chirp_frequency"
 
 
 @dataclass(frozen=True, eq=False)
-class BodeData:
+class BodeData(TableResult):
     """Frequency response of one input-output pair.
 
     Attributes

@@ -22,13 +22,14 @@ from ..aero.bemt import bemt_function
 from ..aero.coaxial import coaxial_function
 from ..errors import RotorlabWarning, SpecError
 from ..spec.rotor import RotorPerformanceSpec
+from ..tables import TableResult
 
 __all__ = ["rotor_performance", "RotorPerformance", "KAPPA_INT_TORQUE_BALANCED"]
 
 KAPPA_INT_TORQUE_BALANCED = 1.2657
 
 
-class RotorPerformance(Mapping):
+class RotorPerformance(Mapping, TableResult):
     """Hover/axial-climb performance of a rotor (or coaxial pair) over collective: :func:`rotor_performance`.
 
     A read-only mapping of column name -> array (``collective`` [rad], ``CT``, ``CP``, ``FM``,

@@ -28,6 +28,7 @@ import numpy as np
 
 from .. import _compat
 from ..errors import DimensionError, SpecError
+from ..tables import TableResult
 from .linearization import LinearModel, linearize
 
 __all__ = ["Mode", "ModeTable", "modes", "EigenvalueLocus", "eigenvalue_locus"]
@@ -81,7 +82,7 @@ class Mode:
 
 
 @dataclass(frozen=True)
-class ModeTable:
+class ModeTable(TableResult):
     """The modes of a linear model, sorted by natural frequency (then real part)."""
 
     modes: tuple
@@ -262,7 +263,7 @@ def _mode(lam: complex, pair: bool, neutral: float, dominant) -> Mode:
 
 
 @dataclass(frozen=True, eq=False)
-class EigenvalueLocus:
+class EigenvalueLocus(TableResult):
     """Eigenvalues of A against a parameter value.
 
     Attributes

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import RotorlabWarning, SpecError
+from ..tables import TableResult
 
 __all__ = ["IdentResult", "poorly_separated_pairs"]
 
@@ -28,7 +29,7 @@ def poorly_separated_pairs(correlation: pd.DataFrame, limit: float) -> list[tupl
 
 
 @dataclass
-class IdentResult:
+class IdentResult(TableResult):
     """Estimates of an output-error identification (:func:`rotorlab.ident.identify`).
 
     ``estimates``, ``std_errors`` [SI] and ``guesses`` by parameter name; ``correlation`` (DataFrame,

@@ -38,13 +38,14 @@ import numpy as np
 import pandas as pd
 
 from ..errors import SpecError
+from ..tables import TableResult
 
 __all__ = ["FrequencyResponse", "frequency_response", "TransferFunctionFit", "fit_transfer_function",
            "LinearModelFit", "fit_linear_model", "tischler_cost_residuals"]
 
 
 @dataclass(eq=False)
-class FrequencyResponse:
+class FrequencyResponse(TableResult):
     """An estimated frequency response of ``output`` to ``input``.
 
     ``frequency`` [Hz], ``response`` Ĥ (complex, output unit per input unit), ``coherence`` γ² [-],
@@ -174,7 +175,7 @@ def _mask(data: FrequencyResponse, min_coherence: float, band) -> np.ndarray:
 
 
 @dataclass(eq=False)
-class TransferFunctionFit:
+class TransferFunctionFit(TableResult):
     """T(s) = (b_0 s^m + ... + b_m) / (s^n + a_1 s^(n-1) + ... + a_n) e^(−τ s) fitted to a response."""
 
     numerator: np.ndarray
@@ -251,7 +252,7 @@ def fit_transfer_function(data: FrequencyResponse, numerator_order: int, denomin
 
 
 @dataclass(eq=False)
-class LinearModelFit:
+class LinearModelFit(TableResult):
     """Parameters of a model's linearization fitted to frequency responses."""
 
     estimates: dict[str, float]

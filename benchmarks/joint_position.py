@@ -11,7 +11,7 @@ period, 200 steps each, :class:`rotorlab.studies.joint_position.JointPositionSce
 Printed: the step-size error of the time-domain amplitude (200 steps per period against 4000), the
 warm wall time of each executor (compiled model in the on-disk cache; Dask cluster start-up listed
 apart), whether the Datasets are identical, the agreement with the linear frequency response, and
-the study's figures (resonance, optimal d) against the paper's. ``--quick``: a 4 × 2 grid.
+the study's figures (resonance, optimal d) against the paper's. ``--quick``: a 2 × 2 grid (smoke run).
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ PAPER = "resonance 0.1-0.2 Hz, smallest peak at d = 0.2 m"
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="a 4 x 2 grid (smoke run)")
+    parser.add_argument("--quick", action="store_true", help="a 2 x 2 grid (smoke run)")
     parser.add_argument("--repeat", type=int, default=1, help="timed runs per executor; the best counts")
     args = parser.parse_args()
     from dask.distributed import Client, LocalCluster
@@ -46,7 +46,7 @@ def main() -> None:
     )
 
     defaults = VEHICLE_DEFAULTS["coaxial-fixed-pitch"]
-    freqs = np.geomspace(0.01, 1.0, 4) if args.quick else np.asarray(defaults["frequencies"])
+    freqs = np.array([0.0672, 1.0]) if args.quick else np.asarray(defaults["frequencies"])
     positions = (0.1, 0.5) if args.quick else defaults["positions"]
     n = len(freqs) * len(positions)
     workers = 2
@@ -57,13 +57,14 @@ def main() -> None:
 
     # compile (cached on disk) and measure the step-size error at a few frequencies
     t0 = time.perf_counter()
-    fine = JointPositionScenario.for_vehicle(model.name, steps=4000, max_dt=10.0, rtol=1e-9, max_iterations=10)
+    fine = JointPositionScenario.for_vehicle(model.name, steps=2000 if args.quick else 4000, max_dt=10.0, rtol=1e-9,
+                                             max_iterations=10)
     coarse = JointPositionScenario.for_vehicle(model.name, rtol=1e-9, max_iterations=10)
     check_f = (0.01, 0.0672, 1.0) if not args.quick else (0.0672,)
     errors = [coarse.response(model, f, {"d": 0.2}).ratio / fine.response(model, f, {"d": 0.2}).ratio - 1
               for f in check_f]
     print(f"set-up and step-size check ({time.perf_counter() - t0:.1f} s, includes any gcc compile): "
-          f"{scenario.steps} RK4 steps per period vs 4000, amplitude error "
+          f"{scenario.steps} RK4 steps per period vs {fine.steps}, amplitude error "
           + ", ".join(f"{e:+.1e} at {f:g} Hz" for e, f in zip(errors, check_f)))
 
     runs, wall = {}, {}

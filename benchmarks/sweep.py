@@ -64,7 +64,7 @@ def _fresh_model():
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="a 6 x 2 grid of 5 s runs (smoke run)")
+    parser.add_argument("--quick", action="store_true", help="a 4 x 2 grid of 2 s runs (smoke run)")
     parser.add_argument("--repeat", type=int, default=3, help="timed runs per warm executor; the best counts")
     args = parser.parse_args()
     rep = 1 if args.quick else max(1, args.repeat)
@@ -74,7 +74,7 @@ def main() -> None:
     import rotorlab
     from rotorlab.sweeps import Simulate
 
-    n_f, n_j, duration = (6, 2, 5.0) if args.quick else (30, 8, 30.0)
+    n_f, n_j, duration = (4, 2, 2.0) if args.quick else (30, 8, 30.0)
     grid = {"f": np.linspace(0.2, 1.2, n_f), "joint_z": np.linspace(-0.40, -0.05, n_j)}
     n = n_f * n_j
     scenario = Simulate(duration=duration, dt=1e-3)

@@ -54,3 +54,13 @@ def random_state(model, rng, angle=0.5, rate=3.0, speed=5.0):
         quat = rng.standard_normal(4)
         x[qi + 3: qi + 7] = quat / np.linalg.norm(quat)
     return x
+
+
+def pytest_collection_modifyitems(config, items):
+    """With ``--dist loadgroup`` (``make test``): the tests of one file run in one worker, so their
+    module and session fixtures are built once, as with ``--dist loadfile``; the docs examples,
+    independent scripts and the longest file, are left ungrouped so that each goes to whichever
+    worker is free (one worker running all of them was the suite's long pole)."""
+    for item in items:
+        if item.path.name != "test_docs_examples.py":
+            item.add_marker(pytest.mark.xdist_group(str(item.path.relative_to(config.rootpath))))

@@ -37,9 +37,9 @@ def actuator_disc_contraction(zeta: float) -> float:
 
     Leishman, Principles of Helicopter Aerodynamics, 2nd ed. (2006), ch. 2-3 (momentum theory,
     the actuator disc's induced velocity on the axis)."""
-    if zeta < 0:
+    if isinstance(zeta, (int, float)) and zeta < 0:
         raise ValueError(f"actuator_disc_contraction: the distance below the disc ζ = {zeta} must be >= 0")
-    return (1.0 + zeta / math.sqrt(zeta * zeta + 1.0)) ** -0.5
+    return (1.0 + zeta / (zeta * zeta + 1.0) ** 0.5) ** -0.5       # ζ may be a graph symbol (radius a parameter)
 
 
 def wake_contraction_at(wake_contraction: float | str, zeta: float) -> float:

@@ -198,7 +198,7 @@ def rotor_coaxial_load(spec: RotorCoaxialLoadSpec, ctx: LoadContext) -> list[Bod
     cyc = (ctx.scalar(spec.cyclic_cos), ctx.scalar(spec.cyclic_sin))
 
     # upper rotor: isolated
-    up, lo = spec.upper, spec.lower
+    up, lo = spec.upper.with_values(ctx.scalar), spec.lower.with_values(ctx.scalar)
     tip_u = om_u * up.radius
     mu_u = ca.sqrt(v_u_S[0] ** 2 + v_u_S[1] ** 2 + 1e-12) / tip_u
     lam_c_u = -v_u_S[2] / tip_u

@@ -240,11 +240,12 @@ class ClosedFormRotor:
     (exponents over :data:`STATE_SYMBOLS`, coefficient) with the span and the airfoil integrated out."""
 
     terms: dict
+    symbols: tuple = STATE_SYMBOLS      # the exponents' symbols (plus "a", "tw" when those are graph symbols)
 
     def evaluate(self, values: dict, names) -> dict:
         """The quantities ``names`` at ``values`` (symbol -> number or casadi.SX). Terms containing
         a symbol whose value is the number 0 are skipped; monomials are shared between quantities."""
-        vals = [values.get(k, 0.0) for k in STATE_SYMBOLS]
+        vals = [values.get(k, 0.0) for k in self.symbols]
         is_zero = [isinstance(v, (int, float)) and v == 0 for v in vals]
         monomials = {(0,) * len(vals): 1.0}
 
@@ -269,13 +270,17 @@ class ClosedFormRotor:
 
 
 @cache
-def _closed_form_cached(s: int, airfoil: tuple, moments: tuple) -> ClosedFormRotor:
+def _closed_form_cached(s: int, airfoil: tuple, moments: tuple, symbolic_twist: bool = False) -> ClosedFormRotor:
+    """``airfoil`` = (a, α_0, c_d0, c_d1, c_d2) with a = None for a lift-curve slope that stays a graph
+    symbol; ``symbolic_twist``: the moments are those of the unit twist rate, C[k, m] · θ_tw^m, and the
+    twist rate's power stays in the terms' exponents (``tw``)."""
     integrands = disc_integrands(s)
     a, a0, cd0, cd1, cd2 = airfoil
     air = {"a": a, "a0": a0, "cd0": cd0, "cd1": cd1, "cd2": cd2}
+    extra = (("a",) if a is None else ()) + (("tw",) if symbolic_twist else ())
     C = np.array(moments)
     idx = {k: SYMBOLS.index(k) for k in SYMBOLS}
-    state_idx = [idx[k] for k in STATE_SYMBOLS]
+    state_idx = [idx[k] for k in STATE_SYMBOLS + extra]
     terms = {}
     for name, poly in integrands.items():
         acc: dict = {}
@@ -283,7 +288,7 @@ def _closed_form_cached(s: int, airfoil: tuple, moments: tuple) -> ClosedFormRot
         for m, cf in poly.items():
             coef = float(cf)
             for k, val in air.items():
-                if m[idx[k]]:
+                if m[idx[k]] and val is not None:
                     coef *= val ** m[idx[k]]
             if aero:
                 coef *= C[m[idx["r"]], m[idx["tw"]]]
@@ -294,7 +299,7 @@ def _closed_form_cached(s: int, airfoil: tuple, moments: tuple) -> ClosedFormRot
             key = tuple(m[i] for i in state_idx)
             acc[key] = acc.get(key, 0.0) + coef
         terms[name] = tuple((k, v) for k, v in acc.items() if v != 0.0)
-    return ClosedFormRotor(terms)
+    return ClosedFormRotor(terms, STATE_SYMBOLS + extra)
 
 
 @cache
@@ -304,11 +309,41 @@ def _max_span_power(s: int) -> int:
 
 
 def closed_form_rotor(rotor: RotorSpec) -> ClosedFormRotor:
-    """The closed form of ``rotor`` (cached per rotation sense, airfoil and chord/twist moments)."""
+    """The closed form of a numeric ``rotor`` (cached per rotation sense, airfoil and chord/twist moments)."""
     C = rotor_moments(rotor, _max_span_power(int(rotor.rotation)))
     af = rotor.airfoil
     airfoil = (af.lift_slope, af.alpha_zero_lift, af.cd0, af.cd1, af.cd2)
     return _closed_form_cached(int(rotor.rotation), airfoil, tuple(map(tuple, C.tolist())))
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float))
+
+
+def _closed_form_parts(rotor: RotorSpec) -> tuple[ClosedFormRotor, dict, object]:
+    """(closed form, values of its extra symbols, factor on every aerodynamic quantity) of a rotor
+    whose radius, constant chord, linear twist rate or lift-curve slope may be graph symbols
+    (:meth:`RotorSpec.with_values`). They factor out of the span moments,
+    C[k, m] = (c/R) θ_tw^m ∫ r^k (r − 0.75)^m dr for a constant chord and linear twist (1/R for a
+    chord table), and the loads are linear in a: the closed form is cached for the numeric rest and
+    the symbols multiply its terms. A numeric rotor gives :func:`closed_form_rotor` and factor 1."""
+    af = rotor.airfoil
+    if all(_is_number(v) for v in (rotor.radius, af.lift_slope)) and \
+            all(isinstance(v, tuple) or _is_number(v) for v in (rotor.chord, rotor.twist)):
+        return closed_form_rotor(rotor), {}, 1.0
+    table_chord, table_twist = isinstance(rotor.chord, tuple), isinstance(rotor.twist, tuple)
+    chord_factor = (1.0 if table_chord else rotor.chord) / rotor.radius
+    twist_symbolic = not table_twist and not _is_number(rotor.twist)
+    unit = rotor.model_copy(update={"radius": 1.0, **({} if table_chord else {"chord": 1.0}),
+                                    **({"twist": 1.0} if twist_symbolic else {})})
+    C = rotor_moments(unit, _max_span_power(int(rotor.rotation)))
+    if _is_number(chord_factor):
+        C, chord_factor = C * chord_factor, 1.0
+    a = af.lift_slope if _is_number(af.lift_slope) else None
+    cf = _closed_form_cached(int(rotor.rotation), (a, af.alpha_zero_lift, af.cd0, af.cd1, af.cd2),
+                             tuple(map(tuple, C.tolist())), twist_symbolic)
+    extra = ({} if a is not None else {"a": af.lift_slope}) | ({"tw": rotor.twist} if twist_symbolic else {})
+    return cf, extra, chord_factor
 
 
 def _state_values(omega, R, v_S, w_S, pitch, beta, inflow: LinearInflow, hinge_offset) -> dict:
@@ -336,7 +371,10 @@ def _evaluate(rotor: RotorSpec, rho, omega, v_S, w_S, pitch, beta, inflow: Linea
     """The quantities ``names`` of ``rotor`` at this operating point, and the loads every mode shares:
     (values, force reference N_b ρ Ω² R⁴, hub force, thrust, thrust_1s, thrust_1c), S axes."""
     R = rotor.radius
-    q = closed_form_rotor(rotor).evaluate(_state_values(omega, R, v_S, w_S, pitch, beta, inflow, hinge_offset), names)
+    cf, extra, chord_factor = _closed_form_parts(rotor)
+    q = cf.evaluate(_state_values(omega, R, v_S, w_S, pitch, beta, inflow, hinge_offset) | extra, names)
+    if not (_is_number(chord_factor) and chord_factor == 1.0):
+        q = {n: v * chord_factor if n.startswith("aero_") else v for n, v in q.items()}
     f_ref = rotor.blades * rho * omega**2 * R**4
     F = f_ref * _vec([q[f"aero_force_{k}"] for k in _XYZ])
     return q, f_ref, F, -F[2], f_ref * R * q["aero_thrust_1s"], f_ref * R * q["aero_thrust_1c"]

@@ -176,7 +176,7 @@ class RotorWake:
     body: str
     hub_B: ca.SX          # hub position from the centre of mass, body axes [m]
     R_BS: ca.DM           # shaft axes -> body axes
-    radius: float         # [m]
+    radius: object        # [m] (a number or a graph symbol)
     v_S: ca.SX            # hub velocity relative to the air, S axes [m/s]
     induced: ca.SX        # mean induced velocity at the disc, along +z_S [m/s]
 
@@ -192,27 +192,39 @@ def _gauss(rotor: RotorSpec, n: int):
     return rs, ws
 
 
+def _twist_parts(rotor: RotorSpec):
+    """θ_tw(r) = factor · profile(r): a linear twist rate (a number or a graph symbol) times r − 0.75,
+    or a table (factor 1) interpolated in numbers."""
+    if isinstance(rotor.twist, tuple):
+        return 1.0, rotor.twist_at
+    return rotor.twist, lambda r: r - 0.75
+
+
 def _pitch_integrals(rotor: RotorSpec) -> tuple[float, float, float, float]:
     """∫ r² dr, ∫ dr, ∫ θ_tw(r) r² dr, ∫ θ_tw(r) dr over the blade r_0..1 (θ_tw the twist part of the
     pitch, θ = θ_0 + θ_tw(r)), by 64-point Gauss-Legendre (exact for linear twist)."""
     rs, ws = _gauss(rotor, 64)
-    tw = np.array([rotor.twist_at(r) for r in rs])
-    return float(ws @ rs**2), float(ws.sum()), float(ws @ (tw * rs**2)), float(ws @ tw)
+    factor, profile = _twist_parts(rotor)
+    tw = np.array([profile(r) for r in rs])
+    return float(ws @ rs**2), float(ws.sum()), factor * float(ws @ (tw * rs**2)), factor * float(ws @ tw)
 
 
 def _solidity_integrals(rotor: RotorSpec) -> tuple[float, float, float, float, float]:
     """∫ σ r² dr, ∫ σ dr, ∫ σ θ_tw r² dr, ∫ σ θ_tw dr, ∫ σ r dr over the blade r_0..1 with the local
     solidity σ(r) = N_b c(r)/(π R) of a chord table: 8-point Gauss-Legendre on each piece between
-    the tables' stations (exact for piecewise-linear chord and twist)."""
+    the tables' stations (exact for piecewise-linear chord and twist). The radius and a linear twist
+    rate may be graph symbols (they factor out of the integrals)."""
     x, w = np.polynomial.legendre.leggauss(8)
     breaks = rotor.span_breaks()
+    factor, profile = _twist_parts(rotor)
     totals = np.zeros(5)
     for a, b in zip(breaks[:-1], breaks[1:]):
         rs, ws = 0.5 * (b - a) * x + 0.5 * (a + b), 0.5 * (b - a) * w
-        sig = np.array([rotor.solidity_at(r) for r in rs])
-        tw = np.array([rotor.twist_at(r) for r in rs])
+        sig = np.array([rotor.blades * rotor.chord_at(r) / math.pi for r in rs])     # σ(r) R
+        tw = np.array([profile(r) for r in rs])
         totals += [ws @ (sig * rs**2), ws @ sig, ws @ (sig * tw * rs**2), ws @ (sig * tw), ws @ (sig * rs)]
-    return tuple(float(v) for v in totals)
+    s2, s0, st2, st0, s1 = (float(v) / rotor.radius for v in totals)
+    return s2, s0, factor * st2, factor * st0, s1
 
 
 def section_force(rotor: RotorSpec, rho, chord, U_T, w, theta):
@@ -244,7 +256,7 @@ def uniform_inflow(rotor: RotorSpec, mu, lambda_c, theta_0, iterations: int = 12
     """
     sigma = rotor.solidity
     a = rotor.airfoil.lift_slope
-    if isinstance(rotor.chord, float):
+    if not isinstance(rotor.chord, tuple):
         i2, i0, t2, t0 = _pitch_integrals(rotor)
         r0 = rotor.root_cutout
         half_area = (1 - r0**2) / 2
@@ -290,8 +302,8 @@ def _inflow_states(spec: RotorDiscLoadSpec, ctx: LoadContext):
     """Declare (λ_0, λ_1s, λ_1c) of a Pitt-Peters rotor, named ``<load name or 'rotor'>[k].lambda_*``.
 
     λ_0 starts at the hover value of the joint momentum/BET solution (:func:`uniform_inflow` at
-    μ = λ_c = 0) when the collective is a number, floored at 0.01; at 0.05 when the collective is a
-    parameter or an input. λ_1s and λ_1c start at 0.
+    μ = λ_c = 0) when the collective and the rotor's geometry are numbers, floored at 0.01; at 0.05
+    when the collective is a parameter or an input or the rotor names a parameter. λ_1s and λ_1c start at 0.
     """
     taken = {st.name for st in (ctx.states or [])}
     base = spec.name or "rotor"
@@ -300,7 +312,7 @@ def _inflow_states(spec: RotorDiscLoadSpec, ctx: LoadContext):
     while f"{prefix}.lambda_0" in taken:
         k += 1
         prefix = f"{base}{k}"
-    if isinstance(spec.collective, str):
+    if isinstance(spec.collective, str) or spec.rotor.symbolic_fields():
         lam0 = 0.05
     else:
         lam0 = max(0.01, float(uniform_inflow(spec.rotor, 0.0, 0.0, float(spec.collective))))
@@ -512,7 +524,7 @@ def flapped_disc(rotor: RotorSpec, flap: FlapProperties, rho, omega, v_S, w_S, p
 def rotor_disc_load(spec: RotorDiscLoadSpec, ctx: LoadContext) -> list[BodyWrench]:
     """Azimuth-averaged blade-element loads of one rotor on the body carrying its shaft; with
     ``inflow: pitt_peters`` also the rates of its three inflow states (module docstring)."""
-    rotor = spec.rotor
+    rotor = spec.rotor.with_values(ctx.scalar)       # parameter names (radius, lift slope, ...) -> graph symbols
     body = ctx.bodies[spec.body]
     p_BH = ctx.point(spec.body, spec.hub_point)
     R_BS = ca.DM(rotation_matrix(spec.hub_rotation))
@@ -623,9 +635,13 @@ def rotor_blade_load(spec: RotorBladeLoadSpec, ctx: LoadContext) -> list[BodyWre
     if spec.inflow == "pitt_peters":
         raise BuildError(f"load {spec.name or spec.body!r} (rotor_blade): inflow 'pitt_peters' is implemented for "
                          "rotor_disc loads only; use 'uniform' or 'none'")
-    rotor = spec.rotor
+    rotor = spec.rotor.with_values(ctx.scalar)
     s = float(rotor.rotation)
     body = ctx.bodies[spec.body]
+    if isinstance(spec.rotor.radius, str) and getattr(body, "n_modes", 0):
+        raise BuildError(f"load {spec.name or spec.body!r} (rotor_blade): rotor.radius {str(spec.rotor.radius)!r} "
+                         f"names a parameter, but the blade stations on the flexible body {spec.body!r} must be "
+                         f"numbers (material coordinates); give the radius as a number")
     root = ca.vertcat(*[ctx.scalar(c) for c in spec.root_point])
     R_Bb = ca.DM(rotation_matrix(spec.blade_rotation))
     omega = ctx.scalar(spec.rotor_speed)

@@ -106,16 +106,16 @@ def display_geometry(spec: VehicleSpec, parameters: dict[str, float] | None = No
             discs = [(load.rotor, center, "")] if kind == "rotor_disc" else \
                 [(load.upper, center, " upper"), (load.lower, center + rot[:, 2] * float(load.spacing), " lower")]
             for rotor, c, tag in discs:      # the lower hub of a coaxial pair lies spacing along +z_S
-                R = float(rotor.radius)
+                R = _value(rotor.radius, params, ins)
                 shapes.append(Shape(load.body, "disc", tuple(c), tuple(map(tuple, rot)), (R, R, 0.0),
                                     f"rotor {load.name}{tag}"))
         else:
-            rotor = load.rotor
+            rotor = load.rotor.with_values(lambda name: _value(name, params, ins))
             R = float(rotor.radius)
             root = np.array([_value(c, params, ins) for c in load.root_point])
             rot = np.array(rotation_matrix(getattr(load, "blade_rotation", []) or []))
             r0 = float(rotor.root_cutout)
-            chord = rotor.chord if isinstance(rotor.chord, float | int) else \
+            chord = rotor.chord if not isinstance(rotor.chord, tuple) else \
                 float(np.mean([s.value for s in rotor.chord]))
             center = root + rot @ np.array([0.5 * (1.0 + r0) * R, 0.0, 0.0])
             shapes.append(Shape(load.body, "box", tuple(center), tuple(map(tuple, rot)),

@@ -3,6 +3,11 @@
 Geometry is non-dimensional in span, r = y/R ∈ [r_0, 1]. The pitch of a section is
 θ(r) = θ_0 + θ_tw(r) with the twist given as a linear rate (``twist``, θ_tw = twist·(r − 0.75), so the
 collective is the pitch at 3/4 radius) or as a table. Angles in rad, lengths in m.
+
+In a vehicle, the radius, a constant chord, a linear twist rate and the lift-curve slope may name a
+parameter (like every other scalar), so that they stay symbolic in the model's graph and can be
+identified or swept without a rebuild; :meth:`RotorSpec.with_values` replaces the names by values
+or graph symbols. The root cut-out (the integration domain) and chord/twist tables stay numbers.
 """
 
 from __future__ import annotations
@@ -12,7 +17,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
-from .scalars import NAME_PATTERN
+from .scalars import NAME_PATTERN, Scalar, SymbolRef
 
 __all__ = ["AirfoilSpec", "SpanStation", "RotorSpec", "CoaxialSpec", "RotorPerformanceSpec", "WakeContraction",
            "WAKE_CONTRACTION_OPTIONS"]
@@ -44,12 +49,20 @@ class AirfoilSpec(BaseModel):
     """Section aerodynamics: C_l = a (α − α_0) (capped at ±cl_max), C_d = cd0 + cd1 α + cd2 α²."""
 
     model_config = _STRICT
-    lift_slope: float = Field(5.73, gt=0, description="Lift-curve slope a [1/rad]")
+    lift_slope: Scalar = Field(5.73, description="Lift-curve slope a [1/rad], > 0 (a number, or in a vehicle a "
+                                                 "parameter name)")
     alpha_zero_lift: float = Field(0.0, description="Zero-lift angle α_0 [rad]")
     cd0: float = Field(0.011, ge=0, description="Profile drag coefficient at α = 0 [-]")
     cd1: float = Field(0.0, description="Linear drag coefficient [1/rad]")
     cd2: float = Field(1.0, ge=0, description="Quadratic drag coefficient [1/rad^2]")
     cl_max: float | None = Field(None, gt=0, description="Maximum section lift coefficient [-] (no stall if omitted)")
+
+    @field_validator("lift_slope")
+    @classmethod
+    def _lift_slope_positive(cls, value):
+        if isinstance(value, float) and not value > 0:
+            raise ValueError(f"lift_slope must be > 0 1/rad, got {value!r}")
+        return value
 
 
 class SpanStation(BaseModel):
@@ -80,13 +93,15 @@ class RotorSpec(BaseModel):
     model_config = _STRICT
     name: str = Field("rotor", pattern=NAME_PATTERN)
     blades: int = Field(ge=1, description="Number of blades N_b")
-    radius: float = Field(gt=0, description="Tip radius R [m]")
+    radius: Scalar = Field(description="Tip radius R [m], > 0 (a number, or in a vehicle a parameter name)")
     root_cutout: float = Field(0.0, ge=0, description="Root cut-out r_0 = y_0/R [-], 0 <= r_0 < 1")
     # tables are tuples: a rotor is frozen and hashable, so the aerodynamic functions built from it
     # can be cached per rotor (bemt_function, coaxial_function)
-    chord: Union[float, tuple[SpanStation, ...]] = Field(description="Chord c [m]: constant, or a table over r")
-    twist: Union[float, tuple[SpanStation, ...]] = Field(
-        0.0, description="Linear twist rate θ_tw [rad] (θ = θ_0 + θ_tw (r − 0.75)), or a table of twist [rad] over r")
+    chord: Union[Scalar, tuple[SpanStation, ...]] = Field(
+        description="Chord c [m]: constant (a number or a parameter name), or a table over r")
+    twist: Union[Scalar, tuple[SpanStation, ...]] = Field(
+        0.0, description="Linear twist rate θ_tw [rad] (θ = θ_0 + θ_tw (r − 0.75); a number or a parameter name), "
+                         "or a table of twist [rad] over r")
     airfoil: AirfoilSpec = Field(default_factory=AirfoilSpec)
     rotation: Literal[1, -1] = Field(1, description="Sense of rotation about the hub z axis")
     tip_loss: bool = Field(True, description="Prandtl tip-loss factor in BEMT")
@@ -97,9 +112,18 @@ class RotorSpec(BaseModel):
     def _tables(cls, value):
         return _table(value)
 
+    @field_validator("radius")
+    @classmethod
+    def _radius_positive(cls, value):
+        if isinstance(value, float) and not value > 0:
+            raise ValueError(f"radius must be > 0 m, got {value!r}")
+        return value
+
     @field_validator("chord")
     @classmethod
     def _chord_positive(cls, value):
+        if isinstance(value, str):
+            return value
         if isinstance(value, float):
             if not value > 0:
                 raise ValueError(f"chord must be > 0 m, got {value!r}")
@@ -125,18 +149,38 @@ class RotorSpec(BaseModel):
                     raise ValueError(f"{name}: the table must cover r = {self.root_cutout} to 1, got {rs[0]} to {rs[-1]}")
         return self
 
-    # geometry helpers (numbers; the aerodynamic functions interpolate in the graph)
+    def symbolic_fields(self) -> list[str]:
+        """Paths of the fields that name a parameter (e.g. ``['radius', 'airfoil.lift_slope']``)."""
+        fields = [f for f in ("radius", "chord", "twist") if isinstance(getattr(self, f), SymbolRef)]
+        return fields + (["airfoil.lift_slope"] if isinstance(self.airfoil.lift_slope, SymbolRef) else [])
+
+    def with_values(self, value) -> RotorSpec:
+        """This rotor with every parameter name replaced by ``value(name)`` (a number, or a graph
+        symbol: the copy is not validated again). A rotor without names is returned itself, so
+        caches keyed on numeric rotors keep working."""
+        names = self.symbolic_fields()
+        if not names:
+            return self
+        update = {f: value(getattr(self, f)) for f in names if "." not in f}
+        if "airfoil.lift_slope" in names:
+            update["airfoil"] = self.airfoil.model_copy(update={"lift_slope": value(self.airfoil.lift_slope)})
+        return self.model_copy(update=update)
+
+    # geometry helpers (numbers, or graph symbols after with_values; the aerodynamic functions
+    # interpolate tables in the graph)
     def chord_at(self, r: float) -> float:
         return _interp(self.chord, r)
 
     def twist_at(self, r: float) -> float:
-        if isinstance(self.twist, float):
+        if not isinstance(self.twist, tuple):
             return self.twist * (r - 0.75)
         return _interp(self.twist, r)
 
     @property
     def solidity(self) -> float:
         """Thrust-weighted solidity σ = N_b ∫ c r² dr / (π R ∫ r² dr) over the blade [-]."""
+        if not isinstance(self.chord, tuple):
+            return self.blades * self.chord / (math.pi * self.radius)
         n = 200
         r0 = self.root_cutout
         rs = [r0 + (1 - r0) * (k + 0.5) / n for k in range(n)]
@@ -147,7 +191,7 @@ class RotorSpec(BaseModel):
     def solidity_at(self, r: float) -> float:
         """Solidity of the blade element at r [-]: N_b c(r)/(π R) for a chord table; for a constant
         chord the rotor's :attr:`solidity` (the same number up to rounding)."""
-        if isinstance(self.chord, float):
+        if not isinstance(self.chord, tuple):
             return self.solidity
         return self.blades * self.chord_at(r) / (math.pi * self.radius)
 
@@ -164,7 +208,7 @@ class RotorSpec(BaseModel):
 
 
 def _interp(table, r: float) -> float:
-    if isinstance(table, float):
+    if not isinstance(table, tuple):
         return table
     rs = [st.r for st in table]
     vs = [st.value for st in table]
@@ -201,3 +245,13 @@ class RotorPerformanceSpec(BaseModel):
     rotor_speed_rpm: float = Field(gt=0, description="Rotor speed [rpm]")
     density: float = Field(1.225, gt=0, description="Air density ρ [kg/m^3]")
     climb_speed: float = Field(0.0, description="Axial climb speed V_c [m/s], positive up")
+
+    @model_validator(mode="after")
+    def _numbers_only(self):
+        rotors = [("rotor", self.rotor)] + ([("coaxial.lower", self.coaxial.lower)] if self.coaxial else [])
+        for where, rotor in rotors:
+            for path in rotor.symbolic_fields():
+                value = rotor.airfoil.lift_slope if path == "airfoil.lift_slope" else getattr(rotor, path)
+                raise ValueError(f"{where}.{path}: {str(value)!r} names a parameter, but a rotor file declares "
+                                 f"no parameters; give a number")
+        return self

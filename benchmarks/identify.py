@@ -24,29 +24,18 @@ target refers to. Exits 0 whatever the verdict (a measurement, not a test).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import time
-import warnings
+from pathlib import Path
 
-import rotorlab
-from rotorlab.ident import identify, synthetic_log
+_EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "identify_intermeshing.py"
+_spec = importlib.util.spec_from_file_location("identify_intermeshing", _EXAMPLE)
+example = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(example)          # the record and the fit: one home, the shipped example ("disc" case)
 
-TRUE = {"K_beta": 12.0, "servo_scale": 1.1, "Iyy": 0.65}
-FEEDBACK = {"K_pr": 0.02, "K_pp": 0.02, "K_py": 0.02}
+TRUE = example.CASES["disc"][1]
 TARGET_S = 30.0
-
-
-def doublet_inputs(period: float = 10.0):
-    """A doublet on each pilot channel (aileron at 1 s, elevator 4 s, rudder 6 s, pitch 8 s), repeated every ``period``."""
-    spec = {"aileron": (1.0, 0.3, 0.01), "elevator": (4.0, 0.3, 0.01), "rudder": (6.0, 0.5, 0.02),
-            "pitch": (8.0, 0.5, 0.01)}
-
-    def make(t0, width, amplitude):
-        def u(t):
-            s = (t % period) - t0
-            return amplitude if 0 <= s < width else (-amplitude if width <= s < 2 * width else 0.0)
-        return u
-    return {name: make(*v) for name, v in spec.items()}
 
 
 def main() -> None:
@@ -55,19 +44,15 @@ def main() -> None:
     args = parser.parse_args()
     duration = 6.0 if args.quick else 60.0
     compiled = False if args.quick else None
-    model = rotorlab.load("intermeshing-quadrotor-disc")
     t0 = time.perf_counter()
-    log = synthetic_log(model, doublet_inputs(), duration, parameters={**TRUE, **FEEDBACK}, seed=1, sample_dt=0.01,
-                        dt=0.002)
+    model, _true, log = example.record("disc", duration)
     t_log = time.perf_counter() - t0
     rows = [("synthetic record", f"{duration:g} s, {len(log)} samples, {len(log.columns)} columns", "", ""),
             ("record generation", f"{t_log:.1f} s", "", "")]
     results = []
     for label in ("first call", "warm"):
         t0, c0 = time.perf_counter(), time.process_time()
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            res = identify(model, log, list(TRUE), fixed=FEEDBACK, segment=2.0, dt=0.01, compiled=compiled)
+        res = example.fit(model, TRUE, log, "disc", compiled=compiled)
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         results.append(res)
         verdict = "" if label == "first call" else ("PASS" if wall <= TARGET_S else "FAIL")

@@ -8,7 +8,7 @@ attitude 0.002 rad, velocity 0.05 m/s). Then ``rotorlab.ident.identify`` recover
 from the preset's values with multiple shooting (2 s segments).
 
     .venv/bin/python examples/identify_intermeshing.py disc      # K_beta, servo_scale, Iyy of the disc preset, 60 s
-    .venv/bin/python examples/identify_intermeshing.py blade     # k_r and c_r of the blade-resolved preset, 4 s
+    .venv/bin/python examples/identify_intermeshing.py blade     # k_r, c_r, lift_slope of the blade-resolved preset, 4 s
 
 Measured results: docs/identification.md.
 """
@@ -27,7 +27,7 @@ CASES = {
     # preset, true parameters, record [s], sample interval, RK step of the record, RK step of the fit
     "disc": ("intermeshing-quadrotor-disc", {"K_beta": 12.0, "servo_scale": 1.1, "Iyy": 0.65}, 60.0, 0.01, 0.002,
              0.01),
-    "blade": ("intermeshing-quadrotor", {"k_r": 26.0, "c_r": 0.08}, 4.0, 0.01, 0.0005, 0.0005),
+    "blade": ("intermeshing-quadrotor", {"k_r": 26.0, "c_r": 0.08, "lift_slope": 5.4}, 4.0, 0.01, 0.0005, 0.0005),
 }
 
 
@@ -47,16 +47,30 @@ def doublets(period: float = 10.0):
     return {name: make(*v) for name, v in spec.items()}
 
 
-def run(case: str = "disc"):
-    preset, true, duration, sample_dt, dt_record, dt_fit = CASES[case]
+def record(case: str = "disc", duration: float | None = None, seed: int = 1):
+    """(model, true parameters, the synthetic doublet record) of a case; ``duration`` shortens it.
+    Shared with ``benchmarks/identify.py``."""
+    preset, true, full, sample_dt, dt_record, _dt_fit = CASES[case]
+    duration = full if duration is None else duration
     model = rotorlab.load(preset)
-    log = synthetic_log(model, doublets(10.0 if duration >= 10 else duration), duration,
-                        parameters={**true, **FEEDBACK}, seed=1, sample_dt=sample_dt, dt=dt_record)
-    t0 = time.perf_counter()
+    log = synthetic_log(model, doublets(10.0 if full >= 10 else full), duration,
+                        parameters={**true, **FEEDBACK}, seed=seed, sample_dt=sample_dt, dt=dt_record)
+    return model, true, log
+
+
+def fit(model, true: dict, log, case: str = "disc", *, compiled=None, progress=None):
+    """Identify the case's parameters from ``log``, starting from the preset's values."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        result = identify(model, log, list(true), fixed=FEEDBACK, segment=2.0, dt=dt_fit,
-                          progress=lambda s: print(f"  iteration {s['iteration']}: cost {s['cost']:.6g}", flush=True))
+        return identify(model, log, list(true), fixed=FEEDBACK, segment=2.0, dt=CASES[case][5], compiled=compiled,
+                        progress=progress)
+
+
+def run(case: str = "disc"):
+    model, true, log = record(case)
+    t0 = time.perf_counter()
+    result = fit(model, true, log, case,
+                 progress=lambda s: print(f"  iteration {s['iteration']}: cost {s['cost']:.6g}", flush=True))
     wall = time.perf_counter() - t0
     return model, true, result, wall
 

@@ -17,7 +17,6 @@ References
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import casadi as ca

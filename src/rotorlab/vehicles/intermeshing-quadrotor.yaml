@@ -39,6 +39,7 @@ parameters:
   - {name: Izz_rotor, value: 0.0101454, unit: kg m^2, description: Rotor moment of inertia about the shaft z}
   - {name: k_r, value: 20.0, unit: N m/rad, description: Teeter spring stiffness (Fig. 7)}
   - {name: c_r, value: 0.05, unit: N m s/rad, description: Teeter damper (Fig. 7)}
+  - {name: lift_slope, value: 5.7, unit: 1/rad, description: "Blade section lift-curve slope a_r (all rotors; identifiable)"}
 inputs:
   - {name: rotor_speed, default: 188.49556, unit: rad/s, description: "Common rotor speed Omega (1800 rpm; the drive shaft links all four rotors)"}
   - {name: aileron, default: 0.0, unit: rad, description: "Aileron channel (> 0: roll right, left rotors 1 and 3 up)"}
@@ -124,7 +125,7 @@ loads:
     blade_rotation: [{axis: z, angle_deg: 90}]
     rotor: &rotor_cw
       {blades: 2, radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, rotation: 1,
-       airfoil: {lift_slope: 5.7, cd0: 0.015, cd2: 0.0}}
+       airfoil: {lift_slope: lift_slope, cd0: 0.015, cd2: 0.0}}
     rotor_speed: rotor_speed
     collective: theta_r1
     density: rho
@@ -148,7 +149,7 @@ loads:
     blade_rotation: [{axis: z, angle_deg: 90}]
     rotor: &rotor_ccw
       {blades: 2, radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, rotation: -1,
-       airfoil: {lift_slope: 5.7, cd0: 0.015, cd2: 0.0}}
+       airfoil: {lift_slope: lift_slope, cd0: 0.015, cd2: 0.0}}
     rotor_speed: rotor_speed
     collective: theta_r2
     density: rho

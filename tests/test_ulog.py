@@ -147,19 +147,21 @@ def test_shipped_multicopter_mapping_loads():
     assert m["states"]["attitude"]["topic"] == "vehicle_attitude" and m["rate"] == 100
 
 
-def test_identification_from_a_ulog(tmp_path):
-    """Rates and attitude of a torque-free body flown with Ixx = 0.12 kg m², written as PX4 topics at
-    different rates with gyro noise, read back through the mapping and identified: Ixx within 3σ."""
-    import warnings
-
-    import rotorlab
-    from rotorlab.ident import identify, synthetic_log
-    body = rotorlab.load(rotorlab.spec.io.spec_from_dict({
-        "name": "spinning-body", "gravity": 0.0,
+SPIN = {"name": "spinning-body", "gravity": 0.0,
         "parameters": [{"name": n, "value": v} for n, v in (("Ixx", 0.1), ("Iyy", 0.2), ("Izz", 0.25))],
         "bodies": [{"name": "body", "mass": 2.0, "inertia": {"ixx": "Ixx", "iyy": "Iyy", "izz": "Izz"}}],
         "joints": [{"name": "base", "type": "free", "parent": "world", "child": "body"}],
-        "simulation": {"dt": 0.005, "initial_state": {"base.wx": 1.0, "base.wy": 0.5, "base.wz": 2.0}}}))
+        "simulation": {"dt": 0.005, "initial_state": {"base.wx": 1.0, "base.wy": 0.5, "base.wz": 2.0}}}
+SPIN_MAPPING = {"rate": 50, "states": {k: MAPPING["states"][k] for k in ("rates", "attitude")}}
+
+
+@pytest.fixture(scope="module")
+def spin_ulog(tmp_path_factory):
+    """(model, path): rates and attitude of a torque-free body flown with Ixx = 0.12 kg m², written as
+    PX4 topics at different rates (200 and 50 Hz) with gyro noise (σ = 0.01 rad/s)."""
+    import rotorlab
+    from rotorlab.ident import synthetic_log
+    body = rotorlab.load(rotorlab.spec.io.spec_from_dict(SPIN))
     truth = synthetic_log(body, None, 2.0, parameters={"Ixx": 0.12}, noise=0, sample_dt=0.005,
                           channels=["base.wx", "base.wy", "base.wz", "base.roll", "base.pitch", "base.yaw"])
     t = truth.index.to_numpy()
@@ -171,11 +173,50 @@ def test_identification_from_a_ulog(tmp_path):
                                            [(int(START_US + 1e6 * ti), *wi) for ti, wi in zip(t, w)]),
               "vehicle_attitude": ([("uint64_t", "timestamp", 1), ("float", "q", 4)],
                                    [(int(START_US + 1e6 * ti), *qi) for ti, qi in zip(t[::4], q[::4])])}
-    path = tmp_path / "spin.ulg"
+    path = tmp_path_factory.mktemp("spin") / "spin.ulg"
     write_ulog(path, topics)
-    mapping = {"rate": 50, "states": {k: MAPPING["states"][k] for k in ("rates", "attitude")}}
-    log = read_ulog(path, mapping, body)
+    return body, path
+
+
+def test_identification_from_a_ulog(spin_ulog):
+    """The ULog read back through the mapping and identified: Ixx within 3σ of the truth."""
+    import warnings
+
+    from rotorlab.ident import identify
+    body, path = spin_ulog
+    log = read_ulog(path, SPIN_MAPPING, body)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         r = identify(body, log, ["Ixx"], channels=["base.wx", "base.wy", "base.wz"], compiled=False)
     assert r.success and abs(r.estimates["Ixx"] - 0.12) < 3 * r.std_errors["Ixx"]
+
+
+def test_cli_identify_from_a_ulog_and_a_bad_ulog(spin_ulog, tmp_path):
+    """``rotorlab identify VEHICLE file.ulg --mapping FILE`` end to end: exit 0 and the estimate
+    within 3σ of the Ixx the log was flown with; a file that is not a ULog: exit 2, one line naming it."""
+    import pandas as pd
+    import yaml
+    from typer.testing import CliRunner
+
+    from rotorlab.cli.app import app
+    _body, path = spin_ulog
+    vehicle = tmp_path / "spinning-body.yaml"
+    vehicle.write_text(yaml.safe_dump(SPIN))
+    mapping = tmp_path / "mapping.yaml"
+    mapping.write_text(yaml.safe_dump(SPIN_MAPPING))
+    out = tmp_path / "report"
+    runner = CliRunner()
+    args = ["identify", str(vehicle), str(path), "--mapping", str(mapping), "--param", "Ixx=0.1:0.05:0.2",
+            "--channels", "base.wx,base.wy,base.wz", "--vm", "--no-plots", "--out", str(out)]
+    r = runner.invoke(app, args)
+    assert r.exit_code == 0, r.output
+    table = pd.read_csv(out / "estimates.csv", index_col=0)
+    assert abs(table.loc["Ixx", "estimate"] - 0.12) < 3 * table.loc["Ixx", "std_error"]
+    assert table.loc["Ixx", "std_error"] < 0.01            # the data determine it (not the bounds)
+    junk = tmp_path / "junk.ulg"
+    junk.write_bytes(b"ULog\x01 truncated")
+    r = runner.invoke(app, ["identify", str(vehicle), str(junk), "--mapping", str(mapping), "--param", "Ixx", "--vm"])
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert r.exit_code == 2 and "Traceback" not in r.output
+    assert len(lines) == 1 and str(junk) in " ".join(r.stderr.split()) and "not a readable ULog file" in lines[0], \
+        r.stderr

@@ -190,6 +190,7 @@ def test_mass_matrix_and_body_forces_are_eqs_15_and_16(blade, par, rng):
 def hover_collective_closed_form(par, weight, rotor):
     """Collective of an untwisted rotor in hover from momentum theory and linear blade-element
     theory: C_T = (σa/2)[θ(1 − r_0³)/3 − λ(1 − r_0²)/2], λ = √(C_T/2), thrust W/(4 cos 12°) per rotor."""
+    rotor = rotor.with_values(par.__getitem__)          # the lift slope is a parameter of the preset
     R, c, a, r0 = rotor.radius, rotor.chord, rotor.airfoil.lift_slope, rotor.root_cutout
     omega = 188.49556
     T = weight / (4 * math.cos(math.radians(12.0)))
@@ -232,6 +233,7 @@ def test_yaw_torques_of_the_counter_rotating_rotors_cancel_in_hover(blade, par, 
     rotor = load_preset(NAME).loads[0].rotor
     theta = par["theta_trim"] + v_pitch(hover)
     _, _, lam = hover_collective_closed_form(par, 6.4 * par["g"], rotor)
+    rotor = rotor.with_values(par.__getitem__)          # the lift slope is a parameter of the preset
     R, c, a, r0 = rotor.radius, rotor.chord, rotor.airfoil.lift_slope, rotor.root_cutout
     omega = 188.49556
     Q = 2 * 0.5 * par["rho"] * c * omega**2 * R**4 * (rotor.airfoil.cd0 * (1 - r0**4) / 4
@@ -373,7 +375,7 @@ def test_teeter_with_aerodynamic_damping_matches_lock_theory(par):
     amplitude (0.052 → 0.012 rad) and turns the phase; started on that orbit the rotor stays within
     3 % of its amplitude over 0.1 s (measured 0.24 %). The tolerance covers what linear theory leaves
     out: the inflow angle (φ c_l / a ≈ 1-2 %) and the profile drag (C_D / a < 1 %)."""
-    rotor = load_preset(NAME).loads[0].rotor
+    rotor = load_preset(NAME).loads[0].rotor.with_values(par.__getitem__)     # lift slope: a parameter
     R, c, a, r0 = rotor.radius, rotor.chord, rotor.airfoil.lift_slope, rotor.root_cutout
     C_a = par["rho"] * c * a * 188.49556 * R**4 * (1 - r0**4) / 4
     model = rate_rig("x", 0.3)

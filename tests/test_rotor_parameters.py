@@ -114,9 +114,9 @@ def test_hover_thrust_follows_the_lift_slope_parameter_as_blade_element_theory(m
         shift = -0.1 * ((1 - r0**4) / 4 - 0.75 * (1 - r0**3) / 3) / ((1 - r0**3) / 3)
         expected = _hover_thrust(a, NUMBERS["R_tip"], NUMBERS["c_blade"], THETA + shift)
         # the closed form is the linear theory: round-off; the quadrature keeps the inflow angle in the
-        # section's lift direction and the drag (terms of order φ², c_d φ): within 1 %
+        # section's lift direction and the drag (terms of order φ², c_d φ): 0.05-0.17 % measured, within 0.5 %
         assert y["closed.thrust"] == pytest.approx(expected, rel=1e-9)
-        assert y["quad.thrust"] == pytest.approx(expected, rel=1e-2)
+        assert y["quad.thrust"] == pytest.approx(expected, rel=5e-3)
     t1 = symbolic.outputs(0.0, x, p=symbolic.parameters({**NUMBERS, "a_lift": 4.5}))["closed.thrust"]
     t2 = symbolic.outputs(0.0, x, p=symbolic.parameters({**NUMBERS, "a_lift": 6.2}))["closed.thrust"]
     ratio = _hover_thrust(6.2, 0.5, 0.04, THETA + shift) / _hover_thrust(4.5, 0.5, 0.04, THETA + shift)

@@ -15,13 +15,13 @@ import os
 import signal
 import tempfile
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Union
 
 from .errors import SaveError
 
-__all__ = ["atomic_path", "atomic_open", "write_text", "deferred_interrupt"]
+__all__ = ["atomic_path", "atomic_open", "write_text", "deferred_interrupt", "FileExistsSaveError"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -59,11 +59,32 @@ def _fsync_dir(folder: Path) -> None:
             os.close(fd)
 
 
+class FileExistsSaveError(SaveError, FileExistsError):
+    """A file that must be new (``replace=False``) exists already; nothing was written."""
+
+
+def _place(tmp: Path, target: Path, replace: bool) -> None:
+    """Move the finished temporary file onto ``target``: ``os.replace``, or with ``replace`` False a
+    hard link that fails if ``target`` exists (no clobbering of a file made in the meantime)."""
+    if replace:
+        os.replace(tmp, target)
+        return
+    try:
+        os.link(tmp, target)
+    except FileExistsError:
+        raise FileExistsSaveError(f"{target}: the file exists; choose another name or remove it") from None
+    except OSError:                              # a file system without hard links
+        if target.exists():
+            raise FileExistsSaveError(f"{target}: the file exists; choose another name or remove it") from None
+        os.replace(tmp, target)
+
+
 @contextlib.contextmanager
-def atomic_path(path: PathLike) -> Iterator[Path]:
+def atomic_path(path: PathLike, *, replace: bool = True) -> Iterator[Path]:
     """Yield a temporary path next to ``path`` with the same suffix (so format-by-suffix writers
     such as ``savefig`` and ``to_netcdf`` work); when the block ends without an exception the
-    temporary file is fsynced and replaces ``path``. The folder is created if missing."""
+    temporary file is fsynced and replaces ``path`` (with ``replace`` False: becomes ``path``, which
+    must not exist; :class:`FileExistsSaveError` otherwise). The folder is created if missing."""
     target = _target(path)
     folder = target.parent
     try:
@@ -77,7 +98,7 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
         yield tmp
         os.chmod(tmp, _mode_for(target))
         _fsync_file(tmp)
-        os.replace(tmp, target)
+        _place(tmp, target, replace)
         _fsync_dir(folder)
     except KeyboardInterrupt:
         tmp.unlink(missing_ok=True)
@@ -95,33 +116,37 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
 
 @contextlib.contextmanager
 def atomic_open(path: PathLike, mode: str = "w", *, encoding: str | None = "utf-8",
-                newline: str | None = None) -> Iterator[IO]:
+                newline: str | None = None, replace: bool = True) -> Iterator[IO]:
     """``open(path, mode)`` onto a temporary file that replaces ``path`` when the block succeeds."""
     if mode not in ("w", "wb", "wt"):
         raise ValueError(f"atomic_open: mode must be 'w', 'wt' or 'wb', got {mode!r}")
-    with atomic_path(path) as tmp:
+    with atomic_path(path, replace=replace) as tmp:
         kwargs = {} if "b" in mode else {"encoding": encoding, "newline": newline}
         with open(tmp, mode, **kwargs) as fh:
             yield fh
             fh.flush()
 
 
-def write_text(path: PathLike, text: str, encoding: str = "utf-8") -> Path:
-    """Write ``text`` to ``path`` atomically; returns the path."""
-    with atomic_open(path, "w", encoding=encoding) as fh:
+def write_text(path: PathLike, text: str, encoding: str = "utf-8", *, replace: bool = True) -> Path:
+    """Write ``text`` to ``path`` atomically (``replace`` False: only as a new file); returns the path."""
+    with atomic_open(path, "w", encoding=encoding, replace=replace) as fh:
         fh.write(text)
     return Path(path)
 
 
 @contextlib.contextmanager
-def deferred_interrupt() -> Iterator[None]:
-    """Hold back Ctrl-C (SIGINT) while the block runs and raise the KeyboardInterrupt after it,
-    so that a save that must complete (a sweep's last checkpoint) is not cut short. A second
-    Ctrl-C interrupts at once. Off the main thread, or under a user's own SIGINT handler, nothing
-    changes."""
+def deferred_interrupt() -> Iterator[Callable[[], None]]:
+    """Hold back Ctrl-C (SIGINT) while the block runs and raise the KeyboardInterrupt after it.
+
+    Used where being cut short loses work: a save that must complete (a sweep's last checkpoint),
+    or a pool of tasks whose shutdown can hang when the interrupt lands inside concurrent.futures'
+    queue and lock handling (measured: a hang in 1 of 15 interrupts on a loaded machine). The
+    context yields a ``check()`` that raises the held-back interrupt at a safe point of the block
+    (between tasks). A second Ctrl-C interrupts at once. Off the main thread, or under a user's own
+    SIGINT handler, nothing changes."""
     if threading.current_thread() is not threading.main_thread() \
             or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-        yield
+        yield lambda: None
         return
     pressed: list[bool] = []
 
@@ -130,10 +155,13 @@ def deferred_interrupt() -> Iterator[None]:
             raise KeyboardInterrupt
         pressed.append(True)
 
+    def check() -> None:
+        if pressed:
+            raise KeyboardInterrupt
+
     previous = signal.signal(signal.SIGINT, on_sigint)
     try:
-        yield
+        yield check
     finally:
         signal.signal(signal.SIGINT, previous)
-    if pressed:
-        raise KeyboardInterrupt
+    check()

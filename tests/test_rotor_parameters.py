@@ -4,7 +4,8 @@ A rotor's radius, constant chord, linear twist rate and airfoil lift slope may n
 model then carries them as graph symbols. Evidence: (1) the model with the four as parameters, at
 parameter values away from their defaults, gives the same state derivative (to round-off) at a random
 state as a model with those numbers written into the description, for every rotor load type (disc
-quadrature, closed-form disc with flapping, blade, coaxial pair); (2) changing the lift-slope
+quadrature with uniform and Pitt-Peters inflow, closed-form disc with flapping, blade with uniform
+and BEMT inflow, coaxial pair); (2) changing the lift-slope
 parameter changes the hover thrust as blade-element/momentum theory predicts, from the hover solution
 solved independently in the test; (3) a name that is not a parameter is an error naming the field.
 """
@@ -39,11 +40,16 @@ def _vehicle(symbolic: bool) -> dict:
         {"type": "rotor_disc", "name": "quad", "body": "body", "hub_point": [0.3, 0.0, -0.1], "rotor": _rotor(),
          "rotor_speed": OMEGA, "collective": THETA, "cyclic_cos": 0.02, "density": RHO, "radial_points": 4,
          "azimuth_points": 6},
+        {"type": "rotor_disc", "name": "dynamic", "body": "body", "hub_point": [0.3, 0.3, -0.1], "rotor": _rotor(),
+         "rotor_speed": OMEGA, "collective": THETA, "density": RHO, "inflow": "pitt_peters", "radial_points": 3,
+         "azimuth_points": 4},
         {"type": "rotor_disc", "name": "closed", "body": "body", "hub_point": [-0.3, 0.0, -0.1], "rotor": _rotor(-1),
          "rotor_speed": OMEGA, "collective": THETA, "density": RHO, "integration": "closed_form",
          "flapping": {"stiffness": 5.0, "blade_inertia": 0.005, "iterations": 2}},
         {"type": "rotor_blade", "name": "blade", "body": "body", "root_point": [0.0, 0.2, 0.0], "rotor": _rotor(),
          "rotor_speed": OMEGA, "collective": THETA, "density": RHO, "radial_points": 4},
+        {"type": "rotor_blade", "name": "bemt", "body": "body", "root_point": [0.0, -0.2, 0.0], "rotor": _rotor(),
+         "rotor_speed": OMEGA, "collective": THETA, "density": RHO, "inflow": "bemt", "radial_points": 3},
         {"type": "rotor_coaxial", "body": "body", "hub_point": [0.0, -0.3, -0.1], "upper": _rotor(1),
          "lower": _rotor(-1), "spacing": 0.1, "rotor_speed": OMEGA, "collective_upper": THETA,
          "collective_lower": THETA, "density": RHO, "radial_points": 4, "azimuth_points": 6},
@@ -77,7 +83,7 @@ def test_geometry_parameters_give_the_derivative_of_the_numbers_written_in(model
     rng = np.random.default_rng(7)
     x = symbolic.make_state({"base.vx": 2.0, "base.vy": -1.0, "base.vz": 0.5, "base.wx": 0.3, "base.wy": -0.2,
                              "base.wz": 0.4, "base.roll": 0.1, "base.pitch": -0.05})
-    x = x + 0.01 * rng.standard_normal(x.size)
+    x = x + 0.01 * rng.standard_normal(x.size)          # (the Pitt-Peters inflow states too)
     x = symbolic.normalize_state(x)
     p = symbolic.parameters(NUMBERS)
     f_sym = symbolic.state_derivative(0.0, x, p=p)

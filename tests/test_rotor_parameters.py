@@ -5,9 +5,9 @@ model then carries them as graph symbols. Evidence: (1) the model with the four 
 parameter values away from their defaults, gives the same state derivative (to round-off) at a random
 state as a model with those numbers written into the description, for every rotor load type (disc
 quadrature with uniform and Pitt-Peters inflow, closed-form disc with flapping, blade with uniform
-and BEMT inflow, coaxial pair); (2) changing the lift-slope
-parameter changes the hover thrust as blade-element/momentum theory predicts, from the hover solution
-solved independently in the test; (3) a name that is not a parameter is an error naming the field.
+and BEMT inflow, coaxial pair); (2) changing the lift-slope parameter changes the hover thrust as
+blade-element/momentum theory predicts, from the hover solution solved independently in the test;
+(3) a name that is not a parameter is an error naming the field.
 """
 
 from __future__ import annotations

@@ -50,10 +50,11 @@ def lag1(x: np.ndarray) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
-    parser.add_argument("--seeds", type=int, default=12, help="number of noise seeds (1..N)")
+    parser.add_argument("--seeds", type=int, default=12, help="number of noise seeds (FIRST..FIRST+N-1)")
+    parser.add_argument("--first", type=int, default=1, help="first seed (to split a run over processes)")
     parser.add_argument("--quick", action="store_true", help="2 seeds, 4 s of the record, the CasADi VM (smoke run)")
     args = parser.parse_args()
-    seeds = range(1, 3) if args.quick else range(1, args.seeds + 1)
+    seeds = range(1, 3) if args.quick else range(args.first, args.first + args.seeds)
     duration = 4.0 if args.quick else example.DURATION
     model = rotorlab.load(example.PRESET)
     truth = example.TRUE_PARAMETERS["d"]

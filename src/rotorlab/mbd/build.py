@@ -8,7 +8,9 @@ from typing import Any
 import casadi as ca
 
 from ..spec.vehicle import VehicleSpec
+from .energies import energy_and_momentum_outputs
 from .equations import velocity_transformation_equations
+from .lagrange import build_lagrange_functions
 from .rotations import rotation_to_euler_zyx
 from .tree import build_tree
 
@@ -21,9 +23,15 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
 
     ``environment`` and ``load_functions`` as :func:`~rotorlab.mbd.equations.velocity_transformation_equations`.
 
+    ``spec.formulation`` 'lagrange' builds the Lagrange-multiplier formulation instead
+    (:mod:`rotorlab.mbd.lagrange`: maximal coordinates; no ``velocity_transformation``, ``reduced``,
+    ``hdot``; ``constraints`` and ``multipliers`` added).
+
     Functions: ``xdot``, ``velocity_transformation`` (H_S, H_S̄), ``reduced`` (m^S, f^S),
     ``unconstrained`` (m^H, f^H), ``hdot`` (Ḣ_S S + Ḣ_S̄), ``H`` (body velocities), ``outputs``.
     """
+    if spec.formulation == "lagrange":
+        return build_lagrange_functions(spec, environment=environment, load_functions=load_functions)
     tree = build_tree(spec)
     eq = velocity_transformation_equations(tree, environment, load_functions)
     t, q, v, u, p = tree.t, tree.q, tree.v, tree.u, tree.p
@@ -42,29 +50,10 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
             out_names.append(f"{joint}.{n}")
             out_units.append("rad")
             out_exprs.append(eul[k])
-    kinetic = 0.5 * ca.dot(eq.H, eq.m_H @ eq.H)
-    potential = tree.spring_energy
-    lin_mom = ca.SX.zeros(3)
-    ang_mom = ca.SX.zeros(3)
-    for name in tree.body_order:
-        b = tree.bodies[name]
-        potential = potential + b.potential_energy(g)        # gravity (+ strain energy of a flexible body)
-        lin_b, ang_b = b.momentum_W()
-        lin_mom = lin_mom + lin_b
-        ang_mom = ang_mom + ang_b
-    for n, unit, e in (("energy.kinetic", "J", kinetic), ("energy.potential", "J", potential),
-                       ("energy.total", "J", kinetic + potential)):
+    for n, unit, e in energy_and_momentum_outputs(tree, eq.H, eq.m_H, g):
         out_names.append(n)
         out_units.append(unit)
         out_exprs.append(e)
-    for k, ax in enumerate("xyz"):
-        out_names.append(f"momentum.linear_{ax}")
-        out_units.append("kg m/s")
-        out_exprs.append(lin_mom[k])
-    for k, ax in enumerate("xyz"):
-        out_names.append(f"momentum.angular_{ax}")
-        out_units.append("kg m^2/s")
-        out_exprs.append(ang_mom[k])
     units = {d.name: d.unit for d in spec.derived}
     for name, value in tree.derived.items():
         out_names.append(name)

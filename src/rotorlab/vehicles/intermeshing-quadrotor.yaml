@@ -41,6 +41,7 @@ parameters:
   - {name: Izz_rotor, value: 0.0101454, unit: kg m^2, description: Rotor moment of inertia about the shaft z}
   - {name: k_r, value: 20.0, unit: N m/rad, description: Teeter spring stiffness (Fig. 7)}
   - {name: c_r, value: 0.05, unit: N m s/rad, description: Teeter damper (Fig. 7)}
+  - {name: lift_slope, value: 5.7, unit: 1/rad, description: "Blade section lift-curve slope a_r (all rotors; identifiable)"}
 inputs:
   - {name: rotor_speed, default: 188.49556, unit: rad/s, description: "Common rotor speed Omega (1800 rpm; the drive shaft links all four rotors)"}
   - {name: aileron, default: 0.0, unit: rad, description: "Aileron channel (> 0: roll right, left rotors 1 and 3 up)"}
@@ -93,7 +94,7 @@ rotors:
     hub: {type: teetering, joint: hub1, spring: &teeter {stiffness: k_r, damping: c_r}, mass: 0.07, radius: 0.025, height: 0.03}
     blades: 2
     geometry: &geometry
-      {radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, airfoil: {lift_slope: 5.7, cd0: 0.015, cd2: 0.0}}
+      {radius: 0.41, root_cutout: 0.15, chord: 0.05, twist: 0.0, airfoil: {lift_slope: lift_slope, cd0: 0.015, cd2: 0.0}}
     blade: &blade {mass: 0.09, start: 0.0}
     mass: m_rotor
     inertia: &inertia {ixx: Ixx_rotor, iyy: Iyy_rotor, izz: Izz_rotor}

@@ -50,7 +50,7 @@ from .joints import motion_chain
 from .linsolve import ldl_solve
 from .modal_integrals import modal_integrals
 from .rotations import euler_to_quaternion_values, quat_rate, quat_to_rotation, rotation_to_euler_zyx
-from .tree import Coordinate, KinematicTree, Signal, body_kinematics, build_tree, signal_expressions
+from .tree import Coordinate, KinematicTree, Signal, body_kinematics, build_tree, graph_symbols, signal_expressions
 
 __all__ = ["build_lagrange_functions", "spanning_tree", "MaximalState"]
 
@@ -176,16 +176,7 @@ class _System:
 
 
 def _maximal_system(spec: VehicleSpec) -> _System:
-    params = [p.name for p in spec.parameters]
-    inputs = [u.name for u in spec.inputs]
-    t = ca.SX.sym("t")
-    u = ca.SX.sym("u", len(inputs))
-    p = ca.SX.sym("p", len(params))
-    symbol_values = {n: p[i] for i, n in enumerate(params)}
-    symbol_values.update({n: u[i] for i, n in enumerate(inputs)})
-
-    def scalar(value):
-        return symbol_values[value] if isinstance(value, str) else ca.SX(float(value))
+    t, u, p, symbol_values, scalar = graph_symbols(spec)
 
     tree_joints, closures = spanning_tree(spec)
     specs = {b.name: b for b in spec.bodies}

@@ -144,18 +144,27 @@ def body_kinematics(b, R_WB, p_W, v_B, w_B, scalar, modal=None):
     return BodyKinematics(b.name, scalar(b.mass), J, R_WB, p_W, v_B, w_B, pts)
 
 
-def build_tree(spec: VehicleSpec) -> KinematicTree:
-    """Coordinates, symbols and body kinematics (velocities in body axes) of ``spec``."""
-    params = [p.name for p in spec.parameters]
-    inputs = [u.name for u in spec.inputs]
+def graph_symbols(spec: VehicleSpec):
+    """The symbols of a description's graph: (t, u, p, table, scalar), u the inputs and p the
+    parameters in description order, ``table`` name -> symbol, ``scalar(value)`` a name's symbol or
+    a number as SX."""
+    params = [q.name for q in spec.parameters]
+    inputs = [v.name for v in spec.inputs]
     t = ca.SX.sym("t")
     u = ca.SX.sym("u", len(inputs))
     p = ca.SX.sym("p", len(params))
-    symbol_values = {n: p[i] for i, n in enumerate(params)}
-    symbol_values.update({n: u[i] for i, n in enumerate(inputs)})
+    table = {n: p[i] for i, n in enumerate(params)}
+    table.update({n: u[i] for i, n in enumerate(inputs)})
 
     def scalar(value):
-        return symbol_values[value] if isinstance(value, str) else ca.SX(float(value))
+        return table[value] if isinstance(value, str) else ca.SX(float(value))
+
+    return t, u, p, table, scalar
+
+
+def build_tree(spec: VehicleSpec) -> KinematicTree:
+    """Coordinates, symbols and body kinematics (velocities in body axes) of ``spec``."""
+    t, u, p, symbol_values, scalar = graph_symbols(spec)
 
     def lookup_input(name):
         return symbol_values[name]

@@ -93,3 +93,17 @@ def test_trim_takes_its_parameters_and_warm_start_from_a_workspace():
     assert cold.iterations > again.iterations
     with pytest.raises(RotorlabError, match="another model object"):
         trim(model, TrimTarget(), free_inputs=["theta_0"], workspace=rotorlab.load("flapping-rotor-demo").workspace)
+
+
+def test_a_closed_loop_flight_takes_its_parameters_from_a_workspace():
+    """fly(..., workspace=): a free body under a controller that commands nothing falls ½ g t² with
+    the workspace's g (RK4 is exact for the quadratic)."""
+    from rotorlab.control.closed_loop import PythonController, fly
+
+    model = rotorlab.load("free-rigid-body")
+    ws = model.create_workspace({"g": 3.71})
+    idle = PythonController(lambda t, x: np.zeros(model.nu), period=0.05)
+    run = fly(model, T, controller=idle, compiled=False, dt=1e-3, workspace=ws)
+    z, t = np.asarray(run["base.z"]), np.asarray(run.time)
+    np.testing.assert_allclose(z - z[0], 0.5 * 3.71 * (t - t[0]) ** 2, rtol=0, atol=1e-12)
+    assert t[-1] > 0.1

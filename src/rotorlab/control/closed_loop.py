@@ -48,6 +48,7 @@ from ..sim.compiled import compile_function
 from ..sim.inputs import Tabulated
 from ..sim.result import Result
 from ..sim.runge_kutta import rk_step_function
+from ..workspace import parameter_vector
 
 __all__ = ["fly", "ClosedLoopResult", "PythonController"]
 
@@ -222,7 +223,7 @@ def _reference_matrix(reference, names, times) -> np.ndarray:
 def fly(model, duration: float, *, controller, estimator=None, sensors=None, feedback: str | None = None,
         reference=None, x0=None, xhat0=None, p=None, dt: float | None = None, seed: int = 0,
         compiled: bool | None = None, t0: float = 0.0, max_state: float = 1e9,
-        reference_signals: Mapping[str, str] | None = None) -> ClosedLoopResult:
+        reference_signals: Mapping[str, str] | None = None, workspace=None) -> ClosedLoopResult:
     """Fly ``model`` for ``duration`` seconds under ``controller`` (see the module docstring).
 
     Parameters
@@ -239,6 +240,8 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         Values of the controller's ``reference_names``.
     x0 : initial true state (array or named values); xhat0 : initial estimate (default x0).
     dt : plant RK4 step [s] (default ``simulation.dt``); every period must be a multiple of it.
+    workspace : rotorlab.workspace.Workspace, optional
+        Its parameter values are the defaults of ``p`` (default: ``model.workspace``).
     seed : int
         Seed of ``numpy.random.default_rng`` for every sensor error.
     compiled : None (gcc when available) / True / False (CasADi VM).
@@ -310,7 +313,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
     else:
         x0 = model.make_state(base=x0)
     x0 = model.normalize_state(x0)
-    pvec = model.parameters(p)
+    pvec = parameter_vector(model, p, workspace)
     rng = np.random.default_rng(seed)
     ny = suite.ny if suite else 0
     n_s = len(suite.sensors) if suite else 0
@@ -625,7 +628,8 @@ def _make_result(model, suite, estimator, ctrl, times, L, ncov, est_idx, pvec, m
     take("internal", [f"ctrl.{n}" for n in ctrl.internal_names], [""] * len(ctrl.internal_names))
     take("reference", [f"ref.{n}" for n in ctrl.reference_names], [""] * len(ctrl.reference_names))
     X = np.column_stack([data[n] for n in model.state_names]) if times.size else np.zeros((0, model.nx))
-    U = np.column_stack([data[f"input.{n}"] for n in model.input_names]) if times.size else np.zeros((0, model.nu))
+    U = np.column_stack([data[f"input.{n}"] for n in model.input_names]) if times.size and model.nu \
+        else np.zeros((times.size, model.nu))            # a vehicle without inputs flies too
     for k, name in enumerate(model.output_names):
         units[name] = model.output_units[k]
     deferred = (list(model.output_names), lambda: evaluate_outputs(model, times, X, U, pvec, meta["compiled"]))

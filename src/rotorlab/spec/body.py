@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Union
+from typing import Annotated, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator
 
 from .scalars import NAME_PATTERN, Scalar, Vec3
 
-__all__ = ["BodySpec", "InertiaSpec"]
+__all__ = ["BodySpec", "InertiaSpec", "InertiaInput", "OptionalInertiaInput"]
 
 
 class InertiaSpec(BaseModel):
@@ -58,23 +58,24 @@ def _inertia(value):
     )
 
 
+#: An inertia field of a description: [Ixx, Iyy, Izz], a symmetric 3x3 tensor or InertiaSpec's mapping
+InertiaInput = Annotated[InertiaSpec, BeforeValidator(_inertia)]
+#: The same, optional (None: not given)
+OptionalInertiaInput = Annotated[Union[InertiaSpec, None], BeforeValidator(lambda v: v if v is None else _inertia(v))]
+
+
 class BodySpec(BaseModel):
     """A rigid body. Its frame has its origin at the centre of mass."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
     name: str = Field(pattern=NAME_PATTERN, description="Unique body name")
     mass: Scalar = Field(description="Mass m [kg], > 0")
-    inertia: InertiaSpec = Field(description="Inertia about the centre of mass, body axes [kg m^2]")
+    inertia: InertiaInput = Field(description="Inertia about the centre of mass, body axes [kg m^2]")
     points: dict[str, Vec3] = Field(
         default_factory=dict,
         description="Named points, positions from the centre of mass in body axes [m]",
     )
     description: str = ""
-
-    @field_validator("inertia", mode="before")
-    @classmethod
-    def _coerce_inertia(cls, value):
-        return _inertia(value)
 
     @field_validator("mass")
     @classmethod

@@ -42,9 +42,9 @@ import math
 import re
 from typing import Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .body import InertiaSpec, _inertia
+from .body import OptionalInertiaInput
 from .joints import AxisAngle, SpringSpec, rotation_matrix
 from .rotor import RotorSpec
 from .rotor_loads import InflowDistribution
@@ -72,13 +72,8 @@ class HubSpec(BaseModel):
                                                "or inertia are given)")
     radius: float | None = Field(None, gt=0, description="Hub as a solid cylinder about the shaft: radius [m]")
     height: float | None = Field(None, gt=0, description="... and height along the shaft [m]")
-    inertia: InertiaSpec | None = Field(None, description="Hub inertia about its centre, hub axes [kg m^2] "
+    inertia: OptionalInertiaInput = Field(None, description="Hub inertia about its centre, hub axes [kg m^2] "
                                                           "(instead of radius/height)")
-
-    @field_validator("inertia", mode="before")
-    @classmethod
-    def _coerce_inertia(cls, value):
-        return value if value is None else _inertia(value)
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -102,13 +97,8 @@ class BladeMassSpec(BaseModel):
     mass_per_length: float | None = Field(None, gt=0, description="Mass per unit span μ [kg/m] (or mass)")
     start: float | None = Field(None, ge=0, lt=1, description="Where the blade's mass begins, fraction of R "
                                                               "(default: the hinge offset, 0 without hinges)")
-    inertia: InertiaSpec | None = Field(None, description="Articulated blades: inertia about the blade's centre "
+    inertia: OptionalInertiaInput = Field(None, description="Articulated blades: inertia about the blade's centre "
                                                           "of mass in blade axes, replacing the derived one")
-
-    @field_validator("inertia", mode="before")
-    @classmethod
-    def _coerce_inertia(cls, value):
-        return value if value is None else _inertia(value)
 
     @model_validator(mode="after")
     def _one_of(self):
@@ -141,7 +131,7 @@ class RotorAssemblySpec(BaseModel):
     blade: BladeMassSpec | None = Field(None, description="Blade mass (derives the mass properties)")
     mass: Scalar | None = Field(None, description="Teetering/rigid: mass of the rotor body [kg], replacing the "
                                                   "derived one")
-    inertia: InertiaSpec | None = Field(None, description="Teetering/rigid: inertia of the rotor body about its "
+    inertia: OptionalInertiaInput = Field(None, description="Teetering/rigid: inertia of the rotor body about its "
                                                           "centre of mass, rotor axes, replacing the derived one")
     collective: Scalar = Field(0.0, description="Collective pitch θ_0 at 3/4 radius [rad] (number, parameter, "
                                                 "input or derived signal)")
@@ -167,11 +157,6 @@ class RotorAssemblySpec(BaseModel):
             geometry["rotation"] = spin if spin in (1, -1) else 1
             data = {**data, "geometry": geometry}
         return data
-
-    @field_validator("inertia", mode="before")
-    @classmethod
-    def _coerce_inertia(cls, value):
-        return value if value is None else _inertia(value)
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -357,10 +342,6 @@ def assembly_names(rotor: RotorAssemblySpec) -> dict[str, list[str]]:
     return {"bodies": [rotor.name], "joints": [rotor.hub_joint], "loads": letters}
 
 
-def _inertia_dict(spec: InertiaSpec) -> dict:
-    return spec.model_dump()
-
-
 def _blade_load(rotor: RotorAssemblySpec, name: str, body: str, root: list, rotation: list) -> dict:
     return {"type": "rotor_blade", "name": name, "body": body, "root_point": root, "blade_rotation": rotation,
             "rotor": rotor.geometry, "rotor_speed": rotor.rotor_speed, "collective": rotor.collective,
@@ -385,7 +366,7 @@ def _expand_one(rotor: RotorAssemblySpec) -> tuple[list[dict], list[dict], list[
             {"kind": "rotation", "axis": spin_axis, "coordinate": "azimuth", "signal": signal}]}
         m_b, y_c, J_b = _articulated_blade(rotor)
         blade_mass = rotor.blade.mass if rotor.blade.mass is not None else m_b
-        blade_inertia = _inertia_dict(rotor.blade.inertia) if rotor.blade.inertia is not None else \
+        blade_inertia = rotor.blade.inertia.model_dump() if rotor.blade.inertia is not None else \
             MassProperties(mass=m_b, center=[y_c, 0.0, 0.0], inertia=J_b).inertia_fields()
         R = _number(rotor.geometry.radius, "geometry.radius")
         e = hub.hinge_offset * R
@@ -402,13 +383,13 @@ def _expand_one(rotor: RotorAssemblySpec) -> tuple[list[dict], list[dict], list[
             loads.append(_blade_load(rotor, names["loads"][k], body, [_clean(-y_c), 0.0, 0.0], []))
         return bodies, joints, loads
     if rotor.mass is not None and rotor.inertia is not None:
-        mass, inertia, center = rotor.mass, _inertia_dict(rotor.inertia), [0.0, 0.0, 0.0]
+        mass, inertia, center = rotor.mass, rotor.inertia.model_dump(), [0.0, 0.0, 0.0]
         if rotor.blade is not None and rotor.blades == 1:       # 2 or more equal blades: centre on the shaft
             center = rotor_mass_properties(rotor).center
     else:
         props = rotor_mass_properties(rotor)
         mass = rotor.mass if rotor.mass is not None else props.mass
-        inertia = _inertia_dict(rotor.inertia) if rotor.inertia is not None else props.inertia_fields()
+        inertia = rotor.inertia.model_dump() if rotor.inertia is not None else props.inertia_fields()
         center = props.center
     # the body's frame has its origin at the centre of mass: the shaft point is at −d
     shaft = [_clean(-c) for c in center]

@@ -21,7 +21,7 @@ import pandas as pd
 
 from ..errors import RotorlabWarning, SpecError
 from ..provenance import provenance
-from .flight_log import log_channels, read_flight_log, validate_flight_log
+from .flight_log import log_channels, model_log
 from .metrics import fit_metrics
 
 __all__ = ["compare", "Comparison", "simulate_logged_inputs", "sample_channels", "initial_state_from_log"]
@@ -216,12 +216,7 @@ def compare(model_or_preset, log, *, channels: Sequence[str] | None = None,
         inputs) drive the run, interpolated linearly; unlogged inputs stay at their defaults.
     """
     model = _resolve_model(model_or_preset)
-    if isinstance(log, pd.DataFrame):
-        source = str(log.attrs.get("source", "flight log"))
-        log = validate_flight_log(log.copy(), model, source)
-    else:
-        source = str(log)
-        log = read_flight_log(log, model)
+    log, source = model_log(log, model)
     known = log_channels(model)
     comparable = [c for c in log.columns if known[c][1] in ("state", "output")]
     if channels is None:

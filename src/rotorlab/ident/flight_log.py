@@ -28,7 +28,7 @@ import pandas as pd
 
 from ..errors import SpecError
 
-__all__ = ["read_flight_log", "write_flight_log", "validate_flight_log", "log_channels", "shipped_logs",
+__all__ = ["read_flight_log", "model_log", "write_flight_log", "validate_flight_log", "log_channels", "shipped_logs",
            "shipped_log_path", "HEADER_PREFIX", "UNITS_PREFIX"]
 
 HEADER_PREFIX = "# rotorlab flight log "
@@ -178,6 +178,15 @@ def parse_flight_log(text: str, where: str = "<flight log>", model=None) -> pd.D
     if model is not None:
         log = validate_flight_log(log, model, where)
     return log
+
+
+def model_log(log: Union[str, Path, pd.DataFrame], model) -> tuple[pd.DataFrame, str]:
+    """(checked log, its name for messages) of ``model`` from a file, a shipped log's name or a
+    DataFrame (copied, then checked by :func:`validate_flight_log`; named by ``attrs['source']``)."""
+    if isinstance(log, pd.DataFrame):
+        source = str(log.attrs.get("source", "flight log"))
+        return validate_flight_log(log.copy(), model, source), source
+    return read_flight_log(log, model), str(log)
 
 
 def validate_flight_log(log: pd.DataFrame, model, where: str = "flight log") -> pd.DataFrame:

@@ -38,7 +38,7 @@ import pandas as pd
 from ..errors import IntegrationError, SpecError
 from ..sim.runge_kutta import stage_times
 from .comparison import _euler_angles, _resolve_model, initial_state_from_log
-from .flight_log import log_channels, read_flight_log, validate_flight_log
+from .flight_log import log_channels, model_log
 from .free_parameters import free_parameters
 from .sensitivity import channel_function_for, chunk_function, initial_state_map, quaternion_to_euler, z_names
 
@@ -75,12 +75,7 @@ def prepare_logs(model, logs, channels: Sequence[str] | None = None,
         raise SpecError("identify: give at least one log")
     frames = []
     for log in logs:
-        if isinstance(log, pd.DataFrame):
-            source = str(log.attrs.get("source", "flight log"))
-            frame = validate_flight_log(log.copy(), model, source)
-        else:
-            source = str(log)
-            frame = read_flight_log(log, model)
+        frame, source = model_log(log, model)
         bad = [c for c in frame.columns if not np.all(np.isfinite(frame[c].to_numpy(float)))]
         if bad:
             raise SpecError(f"{source}: column {bad[0]!r} has missing or non-finite values")

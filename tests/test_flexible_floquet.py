@@ -18,7 +18,6 @@ import rotorlab
 from rotorlab.analysis.periodic import floquet
 from rotorlab.errors import OperatingPointError, SpecError
 from rotorlab.mbd.beam_modes import BeamProperties, beam_modes
-from rotorlab.spec import spec_from_dict
 
 OMEGA, HUB_RADIUS, ZETA = 1500.0, 0.02, 0.05
 BLADE = {"length": 0.12, "mass_per_length": 0.05, "bending_stiffness_z": 0.4, "modes_z": 1,
@@ -27,15 +26,8 @@ BLADE = {"length": 0.12, "mass_per_length": 0.05, "bending_stiffness_z": 0.4, "m
 
 @pytest.fixture(scope="module")
 def spinning_blade():
-    return rotorlab.build_model(spec_from_dict({
-        "name": "spinning-blade", "gravity": 0.0,
-        "inputs": [{"name": "omega", "default": OMEGA}],
-        "bodies": [{"name": "hub", "mass": 0.1, "inertia": [1e-4, 1e-4, 2e-4], "points": {"root": [HUB_RADIUS, 0, 0]}},
-                   {"name": "blade", "beam": BLADE}],
-        "joints": [{"name": "shaft", "type": "prescribed", "parent": "world", "child": "hub",
-                    "motions": [{"kind": "rotation", "axis": "z", "coordinate": "azimuth",
-                                 "signal": {"type": "input_rate", "rate": "omega"}}]},
-                   {"name": "clamp", "type": "fixed", "parent": "hub", "child": "blade", "parent_point": "root"}]}))
+    from test_flexible_body import _spinning_blade_spec  # the same rig, with the rotating modes and damping
+    return rotorlab.build_model(_spinning_blade_spec(OMEGA, HUB_RADIUS, **BLADE))
 
 
 def _modal_coefficients(model) -> tuple[float, float, float]:

@@ -7,11 +7,16 @@ Run by hand from the repository root::
     .venv/bin/python benchmarks/scaling.py --n 2 4 8 --compile --figure docs/figures/scaling.png
     .venv/bin/python benchmarks/scaling.py --quick            # smoke run, N = 2, 4
 
-Per model and N it prints: build time of the graph (``Model(spec)``, no cache), graph size (CasADi
-instructions of ``xdot`` and of ``reduced`` = (m^S, f^S)), µs per ẋ evaluation in the CasADi VM
-(best of a few, N stacked evaluations of ``xdot.map``), and with ``--compile`` the first compile of
-``xdot`` with gcc (code generation + gcc at rotorlab's size-dependent -O level) and µs per compiled
-evaluation. It fits the growth exponent p of instructions ~ N^p between the two largest N. It is a
+Per model, N and evaluation of m^S (``--mass-matrix``: ``vtm``, the products H_Sᵀ m^H H_S of the
+velocity transformation method, and ``recursive``, composite-rigid-body inertias along the tree;
+both by default) it prints: build time of the graph (``Model(spec)``, no cache), graph size (CasADi
+instructions of ``xdot``, of m^S alone and of ``reduced`` = (m^S, f^S)), µs per ẋ evaluation in the
+CasADi VM (best of a few, N stacked evaluations of ``xdot.map``), and with ``--compile`` the first
+compile of ``xdot`` with gcc (code generation + gcc at rotorlab's size-dependent -O level) and µs
+per compiled evaluation. It fits the growth exponent p of instructions ~ N^p by least squares over
+the three largest N. With ``--compile`` it also compiles a ``--compile-chain``-body chain (default
+30; target ≤ 30 s with optimisation, ``ROTORLAB_OPTIMIZE=speed``) and the single-rotor-helicopter
+preset (the real-world check: instructions and compile time per evaluation of m^S). It is a
 measurement: it exits 0 whatever the figures.
 
 Models: ``chain``: N uniform rods (1 kg, 1 m) hanging from the world, each on a revolute joint about
@@ -37,6 +42,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_report import Table, run_and_exit  # noqa: E402
 from rotorlab.model import Model  # noqa: E402
 from rotorlab.spec.io import spec_from_dict  # noqa: E402
+from rotorlab.spec.vehicle import VehicleSpec  # noqa: E402
 
 
 def chain_spec(n: int):
@@ -82,6 +88,12 @@ def rotor_spec(n: int):
         "bodies": bodies, "joints": joints, "loads": loads})
 
 
+def with_mass_matrix(spec: VehicleSpec, mass_matrix: str) -> VehicleSpec:
+    """The same description with ``mass_matrix`` set (docs/method.md)."""
+    data = spec.model_dump(mode="json", by_alias=True, serialize_as_any=True)
+    return VehicleSpec.model_validate({**data, "mass_matrix": mass_matrix})
+
+
 def _us_per_eval(fn, model, n_eval: int, repeats: int) -> float:
     x = np.tile(model.default_state()[:, None], (1, n_eval))
     args = [ca.DM(np.zeros((1, n_eval))), ca.DM(x), ca.DM(np.tile(model.default_input()[:, None], (1, n_eval))),
@@ -94,48 +106,99 @@ def _us_per_eval(fn, model, n_eval: int, repeats: int) -> float:
     return best / n_eval * 1e6
 
 
-def measure(kind: str, n: int, compile_: bool) -> dict:
-    spec = (chain_spec if kind == "chain" else rotor_spec)(n)
+def _mass_matrix_ops(model) -> int:
+    """CasADi instructions of m^S alone (the first output of ``reduced``)."""
+    reduced = model.functions["reduced"]
+    args = reduced.sx_in()
+    return ca.Function("m_S", args, [reduced(*args)[0]]).n_instructions()
+
+
+def _compile(fn, label: str) -> dict:
+    """First gcc compile of ``fn`` (code generation + gcc) and the optimisation flags used."""
+    from rotorlab.sim.compiled import compile_function, optimisation_flags
+    with tempfile.TemporaryDirectory() as tmp:
+        gen = ca.CodeGenerator("probe.c", {"with_header": False})
+        gen.add(fn)
+        cwd = os.getcwd()
+        try:
+            os.chdir(tmp)
+            gen.generate()
+        finally:
+            os.chdir(cwd)
+        size = Path(tmp, "probe.c").stat().st_size
+    t0 = time.perf_counter()
+    native = compile_function(fn, label)
+    return {"compile_s": time.perf_counter() - t0, "native": native, "c_bytes": size,
+            "flags": " ".join(optimisation_flags(size))}
+
+
+def measure_model(kind: str, n: int, spec: VehicleSpec, mass_matrix: str, compile_: bool) -> dict:
+    spec = with_mass_matrix(spec, mass_matrix)
     t0 = time.perf_counter()
     model = Model(spec)
     build_s = time.perf_counter() - t0
     xdot = model.functions["xdot"]
-    row = {"kind": kind, "N": n, "dof": model.nv, "build_s": build_s, "xdot_ops": xdot.n_instructions(),
+    row = {"kind": kind, "N": n, "mm": mass_matrix, "used": model.mass_matrix, "dof": model.nv, "build_s": build_s,
+           "xdot_ops": xdot.n_instructions(), "mS_ops": _mass_matrix_ops(model),
            "reduced_ops": model.functions["reduced"].n_instructions()}
     n_eval = 200
     row["vm_us"] = _us_per_eval(xdot.map(n_eval), model, n_eval, 3)
     if compile_:
-        from rotorlab.sim.compiled import compile_function
-        t0 = time.perf_counter()
-        native = compile_function(xdot.map(n_eval), f"scaling_{kind}{n}")
-        row["compile_s"] = time.perf_counter() - t0
+        c = _compile(xdot.map(n_eval), f"scaling_{kind}{n}_{mass_matrix}")
+        native = c.pop("native")
+        row.update(c)
         row["native_us"] = _us_per_eval(native, model, n_eval, 5) if native is not None else math.nan
     return row
+
+
+def measure(kind: str, n: int, compile_: bool, mass_matrix: str = "vtm") -> dict:
+    spec = (chain_spec if kind == "chain" else rotor_spec)(n)
+    return measure_model(kind, n, spec, mass_matrix, compile_)
+
+
+def growth_exponent(rows: list[dict], key: str) -> tuple[float, list[int]]:
+    """Least-squares slope of log(key) against log N over the three largest N (two if fewer)."""
+    pts = sorted(rows, key=lambda r: r["N"])[-3:]
+    ns = np.log([r["N"] for r in pts])
+    ys = np.log([r[key] for r in pts])
+    return float(np.polyfit(ns, ys, 1)[0]), [r["N"] for r in pts]
 
 
 def _figure(rows, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    keys = [("build_s", "build time [s]"), ("xdot_ops", "ẋ instructions"), ("vm_us", "µs per ẋ (CasADi VM)")]
+    keys = [("build_s", "build time [s]"), ("xdot_ops", "ẋ instructions"), ("mS_ops", "m^S instructions"),
+            ("vm_us", "µs per ẋ (CasADi VM)")]
     if any("compile_s" in r for r in rows):
         keys += [("compile_s", "first compile [s]"), ("native_us", "µs per ẋ (gcc)")]
-    fig, axes = plt.subplots(1, len(keys), figsize=(3.4 * len(keys), 3.2))
+    fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3.3))
     for ax, (key, label) in zip(np.atleast_1d(axes), keys):
         for kind, marker in (("chain", "o"), ("rotor", "s")):
-            pts = [(r["N"], r[key]) for r in rows if r["kind"] == kind and key in r]
-            if pts:
-                ax.loglog(*zip(*pts), marker=marker, label=f"{kind} of N")
+            for mm, style in (("vtm", "-"), ("recursive", "--")):
+                pts = [(r["N"], r[key]) for r in rows if r["kind"] == kind and r["mm"] == mm and key in r]
+                if pts:
+                    ax.loglog(*zip(*pts), marker=marker, linestyle=style, label=f"{kind}, {mm}")
         ns = sorted({r["N"] for r in rows})
         ax.set_xticks(ns, [str(v) for v in ns])
         ax.minorticks_off()
         ax.set_xlabel("N")
         ax.set_title(label, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-    np.atleast_1d(axes)[0].legend(fontsize=8)
+    np.atleast_1d(axes)[0].legend(fontsize=7)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
+
+
+def _describe(r: dict) -> str:
+    extra = ""
+    if "compile_s" in r:
+        extra = (f", compile {r['compile_s']:.1f} s ({r['c_bytes'] / 1e3:.0f} kB C, {r['flags']}), "
+                 f"{r['native_us']:.2f} µs/ẋ gcc")
+    used = "" if r["used"] == r["mm"] else f" (fell back to {r['used']})"
+    return (f"build {r['build_s'] * 1e3:.0f} ms, ẋ {r['xdot_ops']} ops, m^S {r['mS_ops']} ops, "
+            f"(m^S, f^S) {r['reduced_ops']} ops, {r['vm_us']:.1f} µs/ẋ VM{extra}{used}")
 
 
 def main(argv=None):
@@ -143,7 +206,11 @@ def main(argv=None):
     ap.add_argument("--n", type=int, nargs="+", default=[2, 4, 8, 16, 32], help="sizes N")
     ap.add_argument("--quick", action="store_true", help="smoke run: N = 2, 4 only")
     ap.add_argument("--models", nargs="+", default=["chain", "rotor"], choices=["chain", "rotor"])
-    ap.add_argument("--compile", action="store_true", help="also gcc-compile ẋ (slow for large N)")
+    ap.add_argument("--mass-matrix", nargs="+", default=["vtm", "recursive"], choices=["vtm", "recursive"],
+                    help="evaluations of m^S and f^S to compare")
+    ap.add_argument("--compile", action="store_true", help="also gcc-compile ẋ (slow for large N), a "
+                    "--compile-chain-body chain and the single-rotor-helicopter preset")
+    ap.add_argument("--compile-chain", type=int, default=30, help="bodies of the chain compiled with --compile")
     ap.add_argument("--figure", type=Path, default=None, help="write a log-log figure (.png/.svg)")
     args = ap.parse_args(argv)
     if args.quick:
@@ -153,25 +220,33 @@ def main(argv=None):
     rows = []
     for kind in args.models:
         for n in args.n:
-            print(f"{kind} N = {n} ...", flush=True)
-            rows.append(measure(kind, n, args.compile))
+            for mm in args.mass_matrix:
+                print(f"{kind} N = {n}, {mm} ...", flush=True)
+                rows.append(measure(kind, n, args.compile, mm))
     table = Table()
     for kind in args.models:
         table.section(f"{kind} of N")
-        mine = [r for r in rows if r["kind"] == kind]
-        for r in mine:
-            extra = ""
-            if "compile_s" in r:
-                extra = f", compile {r['compile_s']:.1f} s, {r['native_us']:.2f} µs/ẋ gcc"
-            table.add(f"N = {r['N']} ({r['dof']} DOF)",
-                      f"build {r['build_s'] * 1e3:.0f} ms, ẋ {r['xdot_ops']} ops, (m^S, f^S) {r['reduced_ops']} ops, "
-                      f"{r['vm_us']:.1f} µs/ẋ VM{extra}")
-        if len(mine) >= 2:
-            a, b = mine[-2], mine[-1]
-            p = math.log(b["xdot_ops"] / a["xdot_ops"]) / math.log(b["N"] / a["N"])
-            q = math.log(b["reduced_ops"] / a["reduced_ops"]) / math.log(b["N"] / a["N"])
-            table.add(f"growth exponent, N = {a['N']} -> {b['N']}", f"ẋ ops ~ N^{p:.2f}, (m^S, f^S) ops ~ N^{q:.2f}",
-                      "<= 2 (m^S)", q <= 2.0 + 0.05)
+        for mm in args.mass_matrix:
+            mine = [r for r in rows if r["kind"] == kind and r["mm"] == mm]
+            for r in mine:
+                table.add(f"N = {r['N']} ({r['dof']} DOF), {mm}", _describe(r))
+            if len(mine) >= 2:
+                p, ns = growth_exponent(mine, "xdot_ops")
+                q, _ = growth_exponent(mine, "mS_ops")
+                table.add(f"growth exponent, N = {', '.join(map(str, ns))}, {mm}",
+                          f"ẋ ops ~ N^{p:.2f}, m^S ops ~ N^{q:.2f}", "<= 2 (m^S)", q <= 2.0 + 0.05)
+    if args.compile:
+        from rotorlab.vehicles import load_preset
+        table.section(f"first compile with optimisation (ROTORLAB_OPTIMIZE={os.environ.get('ROTORLAB_OPTIMIZE', 'speed')})")
+        n = args.compile_chain
+        for mm in args.mass_matrix:
+            print(f"chain N = {n}, {mm}, compile ...", flush=True)
+            r = measure_model("chain", n, chain_spec(n), mm, True)
+            table.add(f"chain of {n}, {mm}", _describe(r), "compile <= 30 s", r["compile_s"] <= 30.0)
+        for mm in args.mass_matrix:
+            print(f"single-rotor-helicopter, {mm}, compile ...", flush=True)
+            r = measure_model("preset", 0, load_preset("single-rotor-helicopter"), mm, True)
+            table.add(f"single-rotor-helicopter, {mm}", _describe(r))
     print()
     table.print()
     if args.figure is not None:

@@ -33,7 +33,7 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
     if spec.formulation == "lagrange":
         return build_lagrange_functions(spec, environment=environment, load_functions=load_functions)
     tree = build_tree(spec)
-    eq = velocity_transformation_equations(tree, environment, load_functions)
+    eq = velocity_transformation_equations(tree, environment, load_functions, mass_matrix=spec.mass_matrix)
     t, q, v, u, p = tree.t, tree.q, tree.v, tree.u, tree.p
     x = ca.vertcat(q, v, eq.z)
     args = [t, x, u, p]
@@ -98,5 +98,7 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
         "free_joints": tree.free_joints,
         "xdot_expr": (args, xdot),
         "aux_states": [(st.name, st.unit, st.initial, st.description) for st in eq.aux_states],
+        "mass_matrix": eq.mass_matrix,
+        "mass_matrix_fallback": eq.fallback,
     }
     return fns, info

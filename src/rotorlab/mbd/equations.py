@@ -12,6 +12,9 @@ generalized velocities v,
 
 H_S = ∂H/∂S exactly (H is affine in S), and Ḣ_S S + Ḣ_S̄ is one exact directional derivative of
 the graph along (q̇, ṡ, s̈) of the configuration and the prescribed signals, S held fixed.
+
+``mass_matrix='recursive'`` evaluates the same m^S and f^S along the tree instead of by the dense
+products (:mod:`rotorlab.mbd.recursive`); H_S, H_S̄, m^H, f^H are formed either way.
 """
 
 from __future__ import annotations
@@ -26,9 +29,12 @@ from ..errors import BuildError
 from .derived import derived_signals
 from .linsolve import ldl_solve
 from .loads import BodyWrench, LoadContext
+from .recursive import composite_rigid_body_mass_matrix, recursive_generalized_forces
 from .tree import KinematicTree
 
-__all__ = ["VTMEquations", "velocity_transformation_equations"]
+__all__ = ["VTMEquations", "velocity_transformation_equations", "MASS_MATRIX_EVALUATIONS"]
+
+MASS_MATRIX_EVALUATIONS = ("vtm", "recursive")
 
 
 @dataclass
@@ -49,6 +55,8 @@ class VTMEquations:
     z: ca.SX                  # auxiliary states of load models
     zdot: ca.SX
     aux_states: list
+    mass_matrix: str = "vtm"  # how m^S, f^S were evaluated: 'vtm' (H_Sᵀ m^H H_S) or 'recursive'
+    fallback: str = ""        # why 'recursive' was asked for and 'vtm' used ("" otherwise)
 
 
 def _total_wrenches(tree: KinematicTree, environment: Any, load_functions: Mapping[str, Callable]) -> tuple[dict, list]:
@@ -98,8 +106,14 @@ def symmetric_congruence(B: ca.SX, M: ca.SX) -> ca.SX:
 
 
 def velocity_transformation_equations(tree: KinematicTree, environment: Any = None,
-                                      load_functions: Mapping[str, Callable] | None = None) -> VTMEquations:
+                                      load_functions: Mapping[str, Callable] | None = None,
+                                      mass_matrix: str = "vtm") -> VTMEquations:
     """Assemble m^S Ṡ = f^S for a kinematic tree (all loads included).
+
+    ``mass_matrix`` 'vtm' forms m^S = H_Sᵀ m^H H_S and f^S = H_Sᵀ (f^H − m^H (Ḣ_S S + Ḣ_S̄)) as
+    products; 'recursive' the same two by composite-rigid-body inertias and a backward force pass
+    along the tree (:mod:`rotorlab.mbd.recursive`), falling back to 'vtm' for a tree with a flexible
+    body (``VTMEquations.fallback`` says why).
 
     ``environment`` (an object with ``state_at(p_W)``, ``wind_velocity(t, p_W)`` and ``still_air``,
     e.g. :class:`rotorlab.aero.atmosphere.Environment`; None when no load reads it) and
@@ -132,8 +146,19 @@ def velocity_transformation_equations(tree: KinematicTree, environment: Any = No
     m_H = ca.diagcat(*m_blocks)
     f_H = ca.vertcat(*f_blocks)
 
-    m_S = symmetric_congruence(H_S, m_H)
-    f_S = H_S.T @ (f_H - m_H @ Hdot_terms)
+    if mass_matrix not in MASS_MATRIX_EVALUATIONS:
+        raise BuildError(f"mass_matrix must be one of {', '.join(MASS_MATRIX_EVALUATIONS)}, got {mass_matrix!r}")
+    fallback = tree.recursion_blocker if mass_matrix == "recursive" else ""
+    used = "vtm" if fallback else mass_matrix
+    if used == "recursive":
+        m_S = composite_rigid_body_mass_matrix(tree, m_blocks)
+        sizes = [M.size1() for M in m_blocks]
+        starts = [sum(sizes[:k]) for k in range(len(sizes))]
+        g_blocks = [f_blocks[k] - m_blocks[k] @ Hdot_terms[starts[k]: starts[k] + sizes[k]] for k in range(len(sizes))]
+        f_S = recursive_generalized_forces(tree, g_blocks)
+    else:
+        m_S = symmetric_congruence(H_S, m_H)
+        f_S = H_S.T @ (f_H - m_H @ Hdot_terms)
     vdot = ldl_solve(m_S, f_S)
 
     # replace the signal placeholders by their expressions in (t, q, u, p)
@@ -141,4 +166,5 @@ def velocity_transformation_equations(tree: KinematicTree, environment: Any = No
     for name in order:
         wrenches[name] = tree.substitute_signals(wrenches[name])
     H, H_S, H_Sbar, Hdot_terms, m_H, f_H, m_S, f_S, qdot, vdot, zdot = exprs
-    return VTMEquations(H, H_S, H_Sbar, Hdot_terms, m_H, f_H, m_S, f_S, qdot, vdot, wrenches, z, zdot, aux)
+    return VTMEquations(H, H_S, H_Sbar, Hdot_terms, m_H, f_H, m_S, f_S, qdot, vdot, wrenches, z, zdot, aux,
+                        used, fallback)

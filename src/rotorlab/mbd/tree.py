@@ -26,7 +26,7 @@ from .loads import BodyKinematics, BodyWrench
 from .modal_integrals import modal_integrals
 from .rotations import quat_rate, quat_to_rotation
 
-__all__ = ["Coordinate", "Signal", "KinematicTree", "build_tree", "body_kinematics", "signal_expressions"]
+__all__ = ["Coordinate", "Signal", "Link", "KinematicTree", "build_tree", "body_kinematics", "signal_expressions"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,28 @@ class Signal:
 
 
 @dataclass
+class Link:
+    """A body's place in the tree for the recursive evaluation (:mod:`rotorlab.mbd.recursive`).
+
+    With H_P, H_C the parent's and the child's [V'; Ω'] (frame origins, own axes),
+
+        H_C = X_CP H_P + S ṡ + (prescribed motion),   X_CP = [[Rᵀ, −Rᵀ r̃], [0, Rᵀ]],
+
+    R = R_PC (child axes to parent axes) and r = r_PC (child origin from the parent origin, parent
+    axes): the spatial motion transform of Featherstone, *Rigid Body Dynamics Algorithms* (2008),
+    ch. 2, in the engine's [linear; angular] order. ``S`` (6 × k, child axes) are the joint's motion
+    subspace columns of its free rates ``v_index``; ``parent`` None for a root (a joint to the world
+    or a free joint, whose child's velocity is its own coordinates: S = I)."""
+
+    body: str
+    parent: str | None
+    R_PC: ca.SX | None
+    r_PC: ca.SX | None
+    v_index: list[int]
+    S: ca.SX
+
+
+@dataclass
 class KinematicTree:
     spec: VehicleSpec
     t: ca.SX
@@ -71,6 +93,8 @@ class KinematicTree:
     symbol_values: dict[str, ca.SX] = field(default_factory=dict)
     spring_energy: ca.SX = field(default_factory=lambda: ca.SX(0))
     derived: dict[str, ca.SX] = field(default_factory=dict)   # derived signals, set with the loads
+    links: dict[str, Link] = field(default_factory=dict)     # per body, for mbd/recursive.py
+    recursion_blocker: str = ""          # why the recursive m^S cannot be used ("" when it can)
 
     def substitute_signals(self, exprs: list) -> list:
         """Replace the prescribed-signal placeholders by their expressions in (t, q, u, p)."""
@@ -234,6 +258,8 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
     joint_wrenches: list[BodyWrench] = []
     free_joints = []
     spring_energy = ca.SX(0)
+    links: dict[str, Link] = {}
+    blocker = ""
 
     def make_body(name, R_WB, p_W, v_B, w_B) -> BodyKinematics:
         b = specs[name]
@@ -268,6 +294,9 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
                 qdot[qi + 3 + k] = qd[k]
             bodies[j.child] = make_body(j.child, R, q[qi: qi + 3], vB, wB)
             free_joints.append((j.name, j.child, qi))
+            links[j.child] = Link(j.child, None, None, None, list(range(vi, vi + 6)), ca.SX.eye(6))
+            if bodies[j.child].n_modes and not blocker:
+                blocker = f"body {j.child!r} is flexible (modal coordinates)"
             continue
 
         # parent kinematics (the world is fixed)
@@ -293,12 +322,14 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
             if isinstance(j.child_point, str) else ca.vertcat(*[scalar(c) for c in j.child_point])
 
         values, rates = [], []
+        own_v: list[int] = []
         entry_for = {e[1].name: e for e in layout[j.name]}
         for m in j.motions():
             if m.is_free:
                 _, _, qi, vi = entry_for[m.name]
                 values.append(q[qi])
                 rates.append(v[vi])
+                own_v.append(vi)
                 qdot[qi] = v[vi]
             else:
                 tag = f"{j.name}.{m.name}"
@@ -322,6 +353,15 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
         w_C = R_PC.T @ wP + R_AC.T @ w_A + w_rel_C
         v_C = R_PC.T @ (vP + ca.cross(wP, r_PC) + rdot_PC)
         bodies[j.child] = make_body(j.child, R_WP @ R_PC, p_WP + R_WP @ r_PC, v_C, w_C)
+        if bodies[j.child].n_modes or (parent_body is not None and parent_body.n_modes):
+            blocker = blocker or f"body {(j.child if bodies[j.child].n_modes else j.parent)!r} is flexible " \
+                                 f"(modal coordinates)"
+        else:
+            # the joint's own motion in child axes (R_PA = I, ṙ_A = 0, ω_A = 0 on a rigid parent):
+            # Ω_rel = R_CJ ω, V_rel = R_PCᵀ ṙ_AC = R_CJ Rᵀ ṫ − Ω_rel × p_CJ (R_PCᵀ R_PJ = R_CJ Rᵀ)
+            twist = ca.vertcat(R_CJ @ (chain.R.T @ chain.tdot) - ca.cross(w_rel_C, p_CJ), w_rel_C)
+            S_cols = ca.jacobian(twist, ca.vertcat(*[v[i] for i in own_v])) if own_v else ca.SX(6, 0)
+            links[j.child] = Link(j.child, None if parent_body is None else j.parent, R_PC, r_PC, own_v, S_cols)
 
         # spring-dampers as equal and opposite wrenches on child and parent (seed 000, eqs. 26-27)
         for k, m in enumerate(j.motions()):
@@ -350,5 +390,5 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
         spec=spec, t=t, q=q, v=v, u=u, p=p, q_coords=q_coords, v_coords=v_coords,
         bodies=bodies, body_order=[j.child for j in order], qdot=ca.vertcat(*qdot),
         signals=signals, joint_wrenches=joint_wrenches, free_joints=free_joints,
-        symbol_values=symbol_values, spring_energy=spring_energy,
+        symbol_values=symbol_values, spring_energy=spring_energy, links=links, recursion_blocker=blocker,
     )

@@ -121,6 +121,11 @@ class VehicleSpec(BaseModel):
         "tree", description="Equations of motion: 'tree' (velocity transformation on the kinematic tree, minimal "
                             "coordinates) or 'lagrange' (every body free, joints as constraints with Lagrange "
                             "multipliers; admits closed kinematic loops and spherical joints); docs/formulations.md")
+    mass_matrix: Literal["vtm", "recursive"] = Field(
+        "vtm", description="How formulation 'tree' evaluates m^S and f^S: 'vtm' (the products H_Sᵀ m^H H_S and "
+                           "H_Sᵀ(f^H − m^H Ḣ)) or 'recursive' (composite-rigid-body inertias along the tree; the same "
+                           "values, a smaller graph for many bodies; a flexible body falls back to 'vtm'); "
+                           "docs/method.md")
     stabilization: StabilizationSpec = Field(default_factory=StabilizationSpec,
                                              description="Constraint stabilization of formulation 'lagrange'")
     geometry: list[GeometrySpec] = Field(
@@ -342,6 +347,9 @@ class VehicleSpec(BaseModel):
         # display geometry is for pictures only: results and compiled code stay valid when it changes
         # the tree formulation ignores the stabilization: tree descriptions keep the hash they had before
         exclude = {"geometry"} | ({"formulation", "stabilization"} if self.formulation == "tree" else set())
+        # the default evaluation of m^S keeps the hash it had before the field existed
+        if self.mass_matrix == type(self).model_fields["mass_matrix"].default:
+            exclude.add("mass_matrix")
         text = json.dumps(self.model_dump(mode="json", by_alias=True, serialize_as_any=True, exclude=exclude),
                           sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:12]

@@ -92,15 +92,6 @@ def _body_inertia(block: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
         ca.vertcat(J[0, 0], J[1, 0], J[2, 0], J[1, 1], J[2, 1], J[2, 2])
 
 
-def _children(tree: KinematicTree) -> dict[str, list[str]]:
-    kids: dict[str, list[str]] = {n: [] for n in tree.body_order}
-    for n in tree.body_order:
-        parent = tree.links[n].parent
-        if parent is not None:
-            kids[parent].append(n)
-    return kids
-
-
 def composite_rigid_body_mass_matrix(tree: KinematicTree, m_blocks: list[ca.SX]) -> ca.SX:
     """m^S of a rigid tree by composite-rigid-body inertias (module docstring); ``m_blocks`` the
     bodies' 6 × 6 m^H blocks in ``tree.body_order``. SX nv × nv, the same entries as H_Sᵀ m^H H_S."""
@@ -116,9 +107,9 @@ def composite_rigid_body_mass_matrix(tree: KinematicTree, m_blocks: list[ca.SX])
         comp[link.parent] = (mp + mc, hp + hc, Ip + Ic)
     entries: dict[tuple[int, int], ca.SX] = {}
 
-    def put(rows, cols, block):
+    def put(rows, cols, block, diagonal=False):
         for a, i in enumerate(rows):
-            for b, j in enumerate(cols):
+            for b, j in enumerate(cols[: a + 1] if diagonal else cols):
                 e = block[a, b]
                 if not e.is_zero():
                     entries[(i, j)] = e
@@ -129,7 +120,7 @@ def composite_rigid_body_mass_matrix(tree: KinematicTree, m_blocks: list[ca.SX])
         if not link.v_index:
             continue
         F = _inertia_times(*comp[n], link.S)
-        put(link.v_index, link.v_index, link.S.T @ F)
+        put(link.v_index, link.v_index, link.S.T @ F, diagonal=True)
         k = n
         while links[k].parent is not None:
             F = _force_to_parent(F, links[k].R_PC, links[k].r_PC)

@@ -121,11 +121,11 @@ class VehicleSpec(BaseModel):
         "tree", description="Equations of motion: 'tree' (velocity transformation on the kinematic tree, minimal "
                             "coordinates) or 'lagrange' (every body free, joints as constraints with Lagrange "
                             "multipliers; admits closed kinematic loops and spherical joints); docs/formulations.md")
-    mass_matrix: Literal["vtm", "recursive"] = Field(
-        "vtm", description="How formulation 'tree' evaluates m^S and f^S: 'vtm' (the products H_Sᵀ m^H H_S and "
-                           "H_Sᵀ(f^H − m^H Ḣ)) or 'recursive' (composite-rigid-body inertias along the tree; the same "
-                           "values, a smaller graph for many bodies; a flexible body falls back to 'vtm'); "
-                           "docs/method.md")
+    mass_matrix: Literal["recursive", "vtm"] = Field(
+        "recursive", description="How formulation 'tree' evaluates m^S and f^S: 'recursive' (composite-rigid-body "
+                                 "inertias along the tree, the default; a model with a flexible body uses 'vtm') or "
+                                 "'vtm' (the products H_Sᵀ m^H H_S and H_Sᵀ(f^H − m^H Ḣ)); the same values; "
+                                 "docs/method.md")
     stabilization: StabilizationSpec = Field(default_factory=StabilizationSpec,
                                              description="Constraint stabilization of formulation 'lagrange'")
     geometry: list[GeometrySpec] = Field(

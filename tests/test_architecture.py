@@ -89,6 +89,8 @@ def _violations(package: str, forbidden: tuple[str, ...]) -> list[str]:
 # --------------------------------------------------------------------------------------- the rules
 @pytest.mark.parametrize("name", sorted(MODULES))
 def test_every_module_imports(name):
+    if _in("rl", name):
+        pytest.importorskip("gymnasium", reason="rotorlab.rl needs the 'rl' extra (gymnasium)")
     importlib.import_module(name)
 
 
@@ -128,6 +130,13 @@ def test_aerodynamics_imports_no_simulation_plots_or_analysis():
 def test_nothing_below_the_command_line_imports_it():
     below = {m: t for m, t in GRAPH.items() if not _in("cli", m) and m != "rotorlab.__main__"}   # the entry point
     assert sorted(f"{m} imports {x}" for m, t in below.items() for x in t if _in("cli", x)) == []
+
+
+def test_gymnasium_is_imported_only_by_the_learning_environments_and_nothing_imports_them():
+    """rotorlab.rl (the optional 'rl' extra) sits beside control and estimation: it alone imports Gymnasium."""
+    assert sorted(m for m in MODULES if not _in("rl", m) and "gymnasium" in _external(m)) == []
+    assert sorted(f"{m} imports {x}" for m, t in GRAPH.items() if not _in("rl", m) for x in t if _in("rl", x)) == []
+    assert _violations("rl", ("studies", "plots", "cli", "sweeps")) == []
 
 
 def test_no_import_cycles_among_rotorlab_modules():

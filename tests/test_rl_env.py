@@ -122,6 +122,23 @@ def test_vector_env_is_n_single_envs(quad, hover, mode):
     np.testing.assert_allclose(vec.parameters, np.stack([e.parameters for e in ref.envs]), rtol=0, atol=0)
 
 
+def test_disabled_autoreset_leaves_the_resets_to_the_caller(quad, hover):
+    vec = RotorlabVectorEnv(2, quad, compiled=False, initial_state=hover, autoreset_mode="Disabled",
+                            max_episode_time=0.04)
+    start, _ = vec.reset(seed=0)
+    zero = np.zeros((2, 5))
+    assert not vec.step(zero)[3].any()
+    last, _, _, truncated, _ = vec.step(zero)
+    assert truncated.all()                                                  # two steps of 0.02 s
+    with pytest.raises(SpecError, match=r"vehicles \[0, 1\] finished"):
+        vec.step(zero)
+    obs, _ = vec.reset(options={"reset_mask": np.array([True, False])})
+    np.testing.assert_array_equal(obs[0], start[0])                        # no noise: the same start
+    np.testing.assert_array_equal(obs[1], last[1])                         # left as it ended
+    with pytest.raises(SpecError, match=r"vehicles \[1\] finished"):
+        vec.step(zero)
+
+
 def test_domain_randomization_changes_the_dynamics_by_the_analytic_amount(quad, hover):
     """With the hover inputs held and the mass m drawn, the rotors still give the trim's thrust m0 g
     upward: the vehicle sinks with a = g (1 - m0/m), Δz = a dt² / 2 over the first step (NED, z down)."""
@@ -180,6 +197,15 @@ def test_registered_ids_make_single_and_vector_envs(rotor_demo):
     assert isinstance(vec, RotorlabVectorEnv) and vec.observation_space.shape == (2, 22)
     obs, _ = vec.reset(seed=0)
     assert obs.shape == (2, 22) and np.all(obs[:, 3] >= 0)
+    track = gym.make("rotorlab/Track-v0", preset="flapping-rotor-demo", compiled=False,
+                     reference=lambda t: (1.0 + t, 0.0, -10.0))
+    obs, _ = track.reset(seed=0)
+    names = track.unwrapped.metadata["observation_names"]
+    assert len(obs) == 28 and names[-6:] == [f"ref_error.{c}" for c in ("x", "y", "z", "vx", "vy", "vz")]
+    x = track.unwrapped.state
+    np.testing.assert_allclose(obs[-6:], [1.0 - x[0], -x[1], -10.0 - x[2], 1.0, 0.0, 0.0], atol=1e-9)
+    with pytest.raises(SpecError, match="reference="):
+        gym.make("rotorlab/Track-v0", preset="flapping-rotor-demo")
 
 
 def test_bad_input_gives_one_line_errors(quad, hover):

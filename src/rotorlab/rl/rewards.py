@@ -52,10 +52,13 @@ def _joint_indices(model, joint: str) -> dict[str, object]:
         raise SpecError(f"reward: {model.name} has no free joint {joint!r} (free joints: {', '.join(joints) or 'none'}); "
                         f"the hover and tracking rewards need one, or pass reward= a function (t, x, u) -> float")
     index = {n: k for k, n in enumerate(model.state_names)}
-    return {"p": [index[f"{joint}.{c}"] for c in ("x", "y", "z")],
-            "q": [index[f"{joint}.{c}"] for c in ("qw", "qx", "qy", "qz")],
-            "v": [index[f"{joint}.{c}"] for c in ("vx", "vy", "vz")],
-            "w": [index[f"{joint}.{c}"] for c in ("wx", "wy", "wz")]}
+    out = {}
+    for key, parts in (("p", ("x", "y", "z")), ("q", ("qw", "qx", "qy", "qz")), ("v", ("vx", "vy", "vz")),
+                       ("w", ("wx", "wy", "wz"))):
+        cols = [index[f"{joint}.{c}"] for c in parts]
+        contiguous = cols == list(range(cols[0], cols[0] + len(cols)))
+        out[key] = slice(cols[0], cols[-1] + 1) if contiguous else np.array(cols)     # a slice is a view
+    return out
 
 
 def _weight(value, what: str) -> float:

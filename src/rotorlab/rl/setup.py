@@ -319,6 +319,8 @@ class EnvSetup:
     def check(self, t, X: np.ndarray) -> list[str]:
         """Per row '' (fine) or why the episode terminates."""
         reasons = [""] * X.shape[0]
+        if not (self.state_bounds or self.max_tilt is not None) and np.all(np.abs(X) <= self.max_state):
+            return reasons if not self.reward.failed(t, X).any() else self._failed(t, X, reasons)
         finite = np.all(np.isfinite(X), axis=1)
         big = np.any(np.abs(np.where(np.isfinite(X), X, 0.0)) > self.max_state, axis=1)
         for i in np.flatnonzero(~finite | big):
@@ -334,15 +336,18 @@ class EnvSetup:
             tilt = np.arccos(np.clip(np.where(ok, cos_tilt, 1.0), -1, 1))
             for i in np.flatnonzero(ok & (tilt > self.max_tilt)):
                 reasons[i] = reasons[i] or f"tilt {tilt[i]:.3g} rad > max_tilt {self.max_tilt:g} rad"
-        Xs = np.where(ok[:, None], X, self.x_start)
-        for i in np.flatnonzero(ok & self.reward.failed(t, Xs)):
+        return self._failed(t, np.where(ok[:, None], X, self.x_start), reasons, ok)
+
+    def _failed(self, t, X, reasons, ok=True):
+        for i in np.flatnonzero(ok & self.reward.failed(t, X)):
             reasons[i] = reasons[i] or "left max_distance"
         return reasons
 
     def rewards(self, t, X, A, U, alive: np.ndarray) -> np.ndarray:
         """The reward of each row; 0 for a row whose state diverged (``alive`` False)."""
-        Xs = np.where(alive[:, None], X, self.x_start)
-        r = np.asarray(self.reward(t, Xs, A, U), dtype=float)
+        if alive.all():
+            return np.asarray(self.reward(t, X, A, U), dtype=float)
+        r = np.asarray(self.reward(t, np.where(alive[:, None], X, self.x_start), A, U), dtype=float)
         return np.where(alive, r, 0.0)
 
     # ------------------------------------------------------------------ the plant

@@ -52,8 +52,8 @@ class RotorlabEnv(gym.Env):
     max_state : float
         Termination (divergence) when a state is non-finite or beyond this magnitude.
     reward : HoverReward, TrackingReward or callable, optional
-        Default :class:`~rotorlab.rl.HoverReward` () for a vehicle with a free joint; a function
-        ``(t, x, u) -> float`` of the state and the physical inputs after the step otherwise.
+        Default :class:`~rotorlab.rl.HoverReward` () for a vehicle with a free joint, else 0 every
+        step; or a function ``(t, x, u) -> float`` of the state and the physical inputs after the step.
     attitude : {'quaternion', 'rotation'}
         Quaternions observed with the sign q_w ≥ 0, or as the 9 entries of R_WB (row-major).
     dtype : numpy dtype of observations and actions (default float64).

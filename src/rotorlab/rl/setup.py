@@ -116,7 +116,7 @@ class EnvSetup:
             res = trim(model, TrimTarget(), free_inputs=self.actions or None, strict=False)
             if not res.success:
                 raise TrimError(f"initial_state='trim': no hover trim of {model.name} with the inputs "
-                                f"{', '.join(self.actions)} free (max residual {res.residual_norm:.3g}); pass "
+                                f"{', '.join(self.actions) or '(none)'} free (max residual {res.residual_norm:.3g}); pass "
                                 f"initial_state='default' or a state", res)
             return model.normalize_state(res.x), np.asarray(res.u, dtype=float).copy()
         if isinstance(initial_state, str) and initial_state == "default":
@@ -281,7 +281,7 @@ class EnvSetup:
             raise DimensionError(f"action: expected {k} numbers, got {type(actions).__name__}") from None
         if A.shape[-1:] != (k,) and not (k == 1 and A.ndim <= 1):
             raise DimensionError(f"action must have {k} entries ({', '.join(self.actions)}), got shape {A.shape}")
-        A = A.reshape(-1, k)
+        A = A.reshape(-1, k) if k else np.zeros((max(1, A.shape[0] if A.ndim == 2 else 1), 0))
         low, high = (-1.0, 1.0) if self.normalize_actions else (self.lo, self.hi)
         if not np.all(np.isfinite(A)):
             raise SpecError(f"action: non-finite value {A[~np.isfinite(A)][0]!r}")

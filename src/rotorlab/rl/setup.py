@@ -393,17 +393,17 @@ class _Stepper:
             self._eval = _Evaluator(fn, {4: self.h})
         self._out = np.empty((m, n, model.nx))
         self._k = self.h * np.arange(m)
+        # C-order buffers (step, vehicle, entry) == column-major CasADi inputs: bound without copies
+        self._T = np.empty((m, n))
+        self._U = np.empty((m, n, model.nu * self.nc))
+        self._P = np.empty((m, n, model.np))
 
     def __call__(self, t, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> np.ndarray:
         m, n = self.m, self.n
-        t = np.broadcast_to(np.asarray(t, dtype=float), (n,))
-        if n == 1:
-            Ucols = np.tile(U[0], (m, self.nc)).T                     # (nu nc, m): u at every stage of every step
-            Pcols = np.tile(P[0], (m, 1)).T
-            self._eval([X[0], (t[0] + self._k)[None, :], Ucols, Pcols], self._out.reshape(m, self.nx))
-        else:
-            T = t[None, :] + self._k[:, None]                         # (m, N), column k N + i
-            Ublk = np.tile(U, (m, 1, self.nc))                        # (m, N, nu nc)
-            Pblk = np.broadcast_to(P, (m, n, P.shape[1]))
-            self._eval([X.T, T.reshape(1, m * n), Ublk.reshape(m * n, -1).T, Pblk.reshape(m * n, -1).T], self._out)
+        self._T[...] = np.asarray(t, dtype=float) + self._k[:, None]   # column k N + i: vehicle i at step k
+        self._U[...] = np.tile(U, self.nc)                              # u at every stage of every step (held)
+        self._P[...] = P
+        x = X[0] if n == 1 else np.ascontiguousarray(X).T
+        self._eval([x, self._T.reshape(1, m * n), self._U.reshape(m * n, -1).T, self._P.reshape(m * n, -1).T],
+                   self._out)
         return self._out[-1].copy()

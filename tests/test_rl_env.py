@@ -215,6 +215,8 @@ def test_bad_input_gives_one_line_errors(quad, hover):
         (SpecError, "flaps", lambda: RotorlabEnv(quad, initial_state=hover, actions=["flaps"])),
         (SpecError, "'cauchy'", lambda: RotorlabEnv(quad, initial_state=hover, randomize={"mass": ("cauchy", 6, 1)})),
         (SpecError, "sim_dt", lambda: RotorlabEnv(quad, initial_state=hover, sim_dt=-1.0)),
+        (SpecError, "max_tilt", lambda: RotorlabEnv(quad, initial_state=hover, max_tilt=-0.5)),
+        (SpecError, "base.zz", lambda: RotorlabEnv(quad, initial_state=hover, state_bounds={"base.zz": (-1, 1)})),
         (SpecError, "autoreset_mode", lambda: RotorlabVectorEnv(2, quad, initial_state=hover, autoreset_mode="later")),
     ]
     env = RotorlabEnv(quad, compiled=False, initial_state=hover, clip_actions=False)

@@ -62,17 +62,21 @@ class EnvSetup:
         if max_episode_time is not None:
             self.max_steps = max(1, int(round(_positive(max_episode_time, "max_episode_time") / self.dt)))
         self.max_state = float(max_state)
+        if not self.max_state > 0:
+            raise SpecError(f"max_state must be a positive number, got {max_state!r}")
+        if max_tilt is not None and not (isinstance(max_tilt, numbers.Real) and 0 < max_tilt <= math.pi):
+            raise SpecError(f"max_tilt must be an angle in (0, pi] rad, got {max_tilt!r}")
         self.clip_actions = bool(clip_actions)
         self.normalize_actions = bool(normalize_actions)
 
         self.actions = self._action_names(actions)
         self.action_index = np.array([model.input_names.index(n) for n in self.actions], dtype=int)
+        self.distributions = self._distributions(randomize, initial_noise)     # names checked before the trim
+        self.state_bounds = self._state_bounds(state_bounds)
         self.x_start, self.u_hold = self._start(initial_state)
         self.p_nominal = model.workspace.p.copy()
         self.lo, self.hi = self._bounds(action_bounds)
         self.centre, self.half = (self.lo + self.hi) / 2, (self.hi - self.lo) / 2
-        self.distributions = self._distributions(randomize, initial_noise)
-        self.state_bounds = self._state_bounds(state_bounds)
         self.max_tilt = None if max_tilt is None else float(max_tilt)
         self._tilt_q = None
         if self.max_tilt is not None:

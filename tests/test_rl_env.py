@@ -163,6 +163,30 @@ def test_domain_randomization_changes_the_dynamics_by_the_analytic_amount(quad, 
     assert abs(env.state[2] - z0) < 1e-15                  # the nominal vehicle hovers
 
 
+def test_episodes_end_when_free_fall_reaches_the_bounds(free_body):
+    """A body released at rest without rotation falls with vz = g t (RK4 is exact for it): the
+    divergence bound |x| <= 2 ends the episode at the first step with g t > 2, keeping the last state
+    within it (reward 0); a bound vz <= 1 m/s ends it at the first step with g t > 1."""
+    g, dt = free_body.workspace.p[0], 0.02
+    still = {"state": {"base.wx": 0.0, "base.wy": 0.0, "base.wz": 0.0}}
+    iz = free_body.state_names.index("base.vz")
+    for options, limit in (({"max_state": 2.0}, 2.0), ({"state_bounds": {"base.vz": (None, 1.0)}}, 1.0)):
+        env = RotorlabEnv(free_body, initial_state="default", compiled=False, dt=dt, reward=lambda t, x, u: 1.0,
+                          max_episode_time=None, **options)
+        env.reset(seed=0, options=still)
+        k, terminated = 0, False
+        while not terminated and k < 30:
+            obs, reward, terminated, truncated, info = env.step(np.zeros(0))
+            k += 1
+        assert k == math.floor(limit / (g * dt)) + 1 and not truncated
+        if "max_state" in options:
+            assert reward == 0.0 and info["termination"].startswith("diverged")
+            assert obs[iz] == pytest.approx(g * (k - 1) * dt, rel=1e-12)
+        else:
+            assert reward == 1.0 and info["termination"].startswith("state bound: base.vz")
+            assert obs[iz] == pytest.approx(g * k * dt, rel=1e-12)
+
+
 def test_reward_formulas_by_hand(quad, hover):
     p_start = hover.x[:3]
     a_trim = np.zeros(5)

@@ -228,6 +228,7 @@ def test_registered_ids_make_single_and_vector_envs(rotor_demo):
     assert len(obs) == 28 and names[-6:] == [f"ref_error.{c}" for c in ("x", "y", "z", "vx", "vy", "vz")]
     x = track.unwrapped.state
     np.testing.assert_allclose(obs[-6:], [1.0 - x[0], -x[1], -10.0 - x[2], 1.0, 0.0, 0.0], atol=1e-9)
+    _check_env_quietly(track.unwrapped)
     with pytest.raises(SpecError, match="reference="):
         gym.make("rotorlab/Track-v0", preset="flapping-rotor-demo")
 

@@ -72,6 +72,60 @@ def test_recursive_mass_matrix_and_forces_equal_the_vtm_products(name, rng):
         np.testing.assert_array_equal(m_S, m_S.T)
 
 
+def _mixed_tree():
+    """Every joint type of the tree on a free base, with the ones no preset has: a prismatic joint
+    off the parent's centre of mass with turned joint frames on both sides, a universal joint with one axis driven by
+    a sine, a prescribed rotation-then-translation chain, a fixed joint, two branches on one body,
+    products of inertia and points off the centre of mass."""
+    def body(name, m, pts):
+        return {"name": name, "mass": m, "inertia": {"ixx": 0.02 * m, "iyy": 0.03 * m, "izz": 0.025 * m,
+                                                   "ixy": 0.002 * m, "ixz": -0.001 * m, "iyz": 0.0015 * m},
+                "points": pts}
+    return {
+        "name": "mixed-tree", "gravity": 9.81, "mass_matrix": "recursive",
+        "inputs": [{"name": "spin", "default": 7.0, "unit": "rad/s"}, {"name": "spin_acc", "default": 1.5,
+                                                                      "unit": "rad/s^2"}],
+        "bodies": [body("base", 3.0, {"a": [0.3, -0.1, 0.2], "b": [-0.2, 0.25, 0.1]}),
+                   body("slider", 0.8, {"c": [0.05, 0.1, -0.2]}), body("gimbal", 0.5, {"p": [0.1, 0.0, 0.05]}),
+                   body("rotor", 0.4, {"q": [0.0, 0.2, 0.0]}), body("tip", 0.2, {"r": [0.02, -0.03, 0.1]})],
+        "joints": [
+            {"name": "float", "type": "free", "parent": "world", "child": "base"},
+            {"name": "rail", "type": "prismatic", "parent": "base", "child": "slider", "parent_point": "a",
+             "parent_rotation": [{"axis": "z", "angle_deg": 30}, {"axis": "x", "angle_deg": -20}],
+             "child_point": "c", "child_rotation": [{"axis": "x", "angle_deg": 25}], "axis": "y",
+             "spring": {"stiffness": 40.0, "damping": 0.3}},
+            {"name": "hooke", "type": "universal", "parent": "slider", "child": "gimbal", "parent_point": [0.1, 0, 0],
+             "child_point": "p", "child_rotation": [{"axis": "y", "angle_deg": 15}],
+             "axes": [{"axis": "x", "coordinate": "a1", "spring": {"stiffness": 5.0}},
+                      {"axis": "y", "coordinate": "a2", "prescribed": {"type": "sine", "amplitude": 0.3,
+                                                                         "frequency_hz": 1.7, "phase": 0.4}}]},
+            {"name": "drive", "type": "prescribed", "parent": "base", "child": "rotor", "parent_point": "b",
+             "child_point": "q", "motions": [
+                 {"kind": "rotation", "axis": "z", "coordinate": "psi",
+                  "signal": {"type": "input_rate", "rate": "spin", "accel": "spin_acc"}},
+                 {"kind": "translation", "axis": "x", "coordinate": "shift",
+                  "signal": {"type": "sine", "amplitude": 0.05, "frequency_hz": 2.0}}]},
+            {"name": "weld", "type": "fixed", "parent": "rotor", "child": "tip", "parent_point": [0.3, 0, 0],
+             "parent_rotation": [{"axis": "y", "angle_deg": 40}], "child_point": "r"},
+        ]}
+
+
+def test_recursive_evaluation_equals_the_products_for_every_joint_type(rng):
+    model = rotorlab.build_model(spec_from_dict(_mixed_tree()))
+    assert model.mass_matrix == "recursive" and model.nv == 6 + 1 + 1
+    for _ in range(4):
+        x = random_state(model, rng)
+        u = model.default_input() + rng.standard_normal(model.nu)
+        t = float(rng.uniform(0, 2))
+        m_S, f_S = model.reduced_equations(t, x, u)
+        H_S, _ = model.velocity_transformation(t, x, u)
+        m_H, f_H = model.unconstrained_equations(t, x, u)
+        hdot = model.velocity_transformation_rates(t, x, u)
+        m_vtm, f_vtm = H_S.T @ m_H @ H_S, H_S.T @ (f_H - m_H @ hdot)
+        np.testing.assert_allclose(m_S, m_vtm, rtol=0, atol=1e-10 * np.abs(m_vtm).max())
+        np.testing.assert_allclose(f_S, f_vtm, rtol=0, atol=1e-10 * max(1.0, np.abs(f_vtm).max()))
+
+
 @pytest.mark.parametrize("name", sorted(FLEXIBLE))
 def test_flexible_preset_falls_back_to_the_vtm_products(name):
     model = _recursive_model(name)

@@ -26,6 +26,7 @@ def model_info(model, source: str | None = None) -> dict:
                   for k, ld in enumerate(spec.loads)],
         "degrees_of_freedom": model.degrees_of_freedom,
         "formulation": model.formulation,
+        "mass_matrix": model.mass_matrix,            # how m^S, f^S are evaluated (docs/method.md)
         "nq": model.nq, "nv": model.nv, "nz": model.nz, "nx": model.nx, "nu": model.nu, "np": model.np,
         "states": [{"name": n, "unit": u} for n, u in zip(model.state_names, model.state_units)],
         "inputs": [{"name": i.name, "unit": i.unit, "default": i.default, "description": i.description}

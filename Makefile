@@ -1,6 +1,7 @@
 # rotorlab: two commands on a fresh machine with Python >= 3.11 and gcc.
 #   make run   - create .venv, install, simulate the default preset, write results and plots to out/
 #   make test  - create .venv if needed, install, run the linter and the test suite
+#   make docs  - build the documentation site into site/ (mkdocs-material, API reference from the docstrings)
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -8,7 +9,7 @@ STAMP  := $(VENV)/.installed
 PRESET ?= flapping-rotor-demo
 OUT    ?= out
 
-.PHONY: run test lint bench bench-intermeshing intermeshing mutations clean
+.PHONY: run test docs lint bench bench-intermeshing intermeshing mutations clean
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "rotorlab needs Python >= 3.11, found " + sys.version.split()[0])'
@@ -29,6 +30,12 @@ test: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks examples
 	$(PY) -m pytest -q -n auto --dist loadgroup
 
+# the full site (theme, API pages); tests/test_docs_site.py builds it quickly and strictly in `make test`
+docs: $(STAMP)
+	$(PY) -m pip install --quiet -e ".[docs]"
+	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict --site-dir site
+	@echo "documentation site in site/ (open site/index.html)"
+
 lint: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks examples
 
@@ -47,4 +54,4 @@ bench-intermeshing: $(STAMP)
 	$(PY) benchmarks/intermeshing.py
 
 clean:
-	rm -rf $(OUT) .pytest_cache .ruff_cache .rotorlab_cache
+	rm -rf $(OUT) site .pytest_cache .ruff_cache .rotorlab_cache

@@ -6,6 +6,14 @@ prints, or the part of them that matters: each output line must match a printed 
 (printed lines in between are skipped), ``...`` matches any text, and every number matches within
 its tolerance: the relative tolerance stated as "±X %" in the text between the two blocks (0.1 %
 when none is stated), and at least one unit of the last printed digit (rounding).
+
+Which blocks run: ```python (executed, output checked) and ```sh (every line a ``rotorlab`` command,
+run, exit code 0). ```bash is for what is shown but too long for the suite (``make`` targets, example
+scripts, long ``rotorlab`` runs whose parts are tested elsewhere): a ``rotorlab`` line is parsed by
+the command's own parser (unknown options and bad values fail), ``make X`` must be a Makefile target
+and ``python examples/X.py`` an existing script. ```output, ```text, ```yaml, ```toml and ```json are
+data. Any other fence language fails, so no block is skipped silently. Pages: README.md and every
+docs/**/*.md (new pages are covered without listing them).
 """
 
 from __future__ import annotations
@@ -24,7 +32,8 @@ from rotorlab.cli.app import app
 from rotorlab.vehicles import load_preset, preset_names
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+LANGUAGES = {"python", "output", "sh", "bash", "text", "yaml", "toml", "json"}
 FENCE = re.compile(r"```(\w+)\n(.*?)```", re.S)
 
 
@@ -137,6 +146,44 @@ def test_shell_examples_run(script, tmp_path, monkeypatch):
         assert words[0] == "rotorlab", f"shell examples use the rotorlab command: {line}"
         result = runner.invoke(app, words[1:])
         assert result.exit_code == 0, f"{line}\n{result.output}"
+
+
+def test_every_fenced_block_has_a_known_language():
+    """A block in an unknown language (```py, ```console, or none) would be neither run nor checked."""
+    opening = re.compile(r"^\s*```(.*)$", re.M)
+    bad = []
+    for doc in DOCS:
+        fences = opening.findall(doc.read_text(encoding="utf-8"))
+        for info in fences[0::2]:                       # opening fences; closing ones are bare
+            if info.strip() not in LANGUAGES:
+                bad.append(f"{doc.relative_to(ROOT)}: ```{info}")
+    assert not bad, "fenced blocks must be one of " + ", ".join(sorted(LANGUAGES)) + ":\n" + "\n".join(bad)
+
+
+@pytest.mark.parametrize("script", list(blocks("bash")))
+def test_bash_examples_name_real_commands_options_and_files(script, tmp_path, monkeypatch):
+    import typer
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    root = typer.main.get_command(app)
+    targets = set(re.findall(r"^([A-Za-z][\w-]*):", (ROOT / "Makefile").read_text(encoding="utf-8"), re.M))
+    for line in script.splitlines():
+        line = line.split("#")[0].strip()
+        if not line:
+            continue
+        words = shlex.split(line)
+        if words[0] == "rotorlab":
+            ctx = typer.Context(root, info_name="rotorlab")
+            command = root.get_command(ctx, words[1])
+            assert command is not None, f"no command {words[1]!r}: {line}"
+            command.make_context(words[1], words[2:], parent=ctx)      # parses options and values; runs nothing
+        elif words[0] == "make":
+            assert all(w in targets for w in words[1:] if "=" not in w), f"not a Makefile target: {line}"
+        elif words[0].endswith("python"):
+            assert (ROOT / words[1]).is_file(), f"no such script: {line}"
+        else:
+            raise AssertionError(f"bash examples are rotorlab, make or python lines: {line}")
 
 
 @pytest.mark.parametrize("name", preset_names())

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import functools
 import logging
+import re
 from pathlib import Path
 
 log = logging.getLogger("mkdocs.hooks.rotorlab")
@@ -146,7 +147,7 @@ def _model_section(name: str, schema: dict) -> list[str]:
         text = _cell(sub.get("description", ""))
         if limits:
             text = f"{text} ({limits})" if text else limits
-        lines.append(f"| `{field}` | {_cell(kind)} | {_cell(default)} | {text} |")
+        lines.append(f"| `{field}` | {_cell(kind, code=True)} | {_cell(default, code=True)} | {text} |")
     return [*lines, ""]
 
 
@@ -209,6 +210,23 @@ def on_config(config):
         log.info("pages not in mkdocs.yml's nav, added under '%s': %s", MORE, ", ".join(unlisted))
         nav.append({MORE: unlisted})
     return config
+
+
+# Sphinx roles in docstrings (":func:`~rotorlab.analysis.linearize`") as mkdocstrings renders them, made
+# cross-references (resolved by mkdocs-autorefs when the object is documented, plain code otherwise)
+_ROLE = re.compile(r":(?:func|class|meth|attr|data|mod|exc|obj):<code>(~?)([\w.]+)(\(\))?</code>")
+
+
+def _role_to_autoref(match: re.Match) -> str:
+    short, path, call = match.group(1), match.group(2), match.group(3) or ""
+    shown = (path.rsplit(".", 1)[-1] if short else path) + call
+    return f'<autoref identifier="{path}" optional><code>{shown}</code></autoref>'
+
+
+def on_page_content(html, page, config, files):
+    if not page.file.src_uri.startswith("reference/api/"):
+        return html
+    return _ROLE.sub(_role_to_autoref, html).replace(":math:<code>", "<code>")
 
 
 def on_files(files, config):

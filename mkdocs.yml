@@ -37,16 +37,18 @@ markdown_extensions:
   - pymdownx.highlight
   - pymdownx.superfences
 
-# links and anchors are checked; with --strict every warning fails the build
+# links and anchors are checked; with --strict every warning fails the build. A page left out of the nav
+# cannot happen (the hook adds it under "More"); the warning guards the hook.
 validation:
-  omitted_files: warn
-  absolute_links: warn
-  unrecognized_links: warn
-  anchors: warn
   nav:
-    omitted_files: info
+    omitted_files: warn
     not_found: warn
     absolute_links: warn
+  links:
+    not_found: warn
+    anchors: warn
+    absolute_links: warn
+    unrecognized_links: warn
 
 plugins:
   - search

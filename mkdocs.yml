@@ -6,6 +6,7 @@ site_name: rotorlab
 site_description: Rotorcraft as multibody systems — velocity-transformation equations of motion, simulation and analysis on one CasADi graph
 docs_dir: docs
 site_dir: site
+use_directory_urls: false      # page.html links: the built site works opened from disk (file://), no server
 exclude_docs: |
   /hooks/
 

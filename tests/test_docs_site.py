@@ -57,8 +57,8 @@ def test_site_builds_strict_with_every_link_and_anchor_resolved(site):
     assert (links.not_found, links.anchors, links.unrecognized_links) == (logging.WARNING,) * 3
     assert config.validation.nav.not_found == logging.WARNING
     assert stop is None and not warnings, f"mkdocs build --strict: {stop}\n" + "\n".join(warnings)
-    for page in ("index.html", "getting-started/index.html", "reference/cli/index.html",
-                 "reference/vehicle-fields/index.html", "figures/intermeshing-sticks-blade.png"):
+    for page in ("index.html", "getting-started.html", "reference/cli.html", "reference/vehicle-fields.html",
+                 "figures/intermeshing-sticks-blade.png"):
         assert (out / page).is_file(), page
     # every docs page is built and in the navigation (mkdocs.yml's nav, or "More" added by the hook)
     nav = (out / "index.html").read_text(encoding="utf-8")
@@ -66,8 +66,8 @@ def test_site_builds_strict_with_every_link_and_anchor_resolved(site):
         rel = doc.relative_to(ROOT / "docs").with_suffix("").as_posix()
         if rel == "index":
             continue
-        assert (out / rel / "index.html").is_file(), rel
-        assert f'href="{rel}/"' in nav, f"{rel} is not in the site's navigation"
+        assert (out / f"{rel}.html").is_file(), rel
+        assert f'href="{rel}.html"' in nav, f"{rel} is not in the site's navigation"
 
 
 def test_the_command_reference_lists_every_option_that_help_prints(site):

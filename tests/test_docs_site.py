@@ -98,3 +98,16 @@ def test_the_field_reference_has_every_field_of_the_description_and_of_every_loa
         section = fields.split(f"## {cls.__name__} ", 1)[1].split("\n## ", 1)[0]
         for name, info in cls.model_fields.items():
             assert f"| `{info.alias or name}` |" in section, f"{cls.__name__}.{name}"
+
+
+def test_a_page_missing_from_the_nav_is_added_under_more_not_dropped(site, tmp_path):
+    """A new docs page (another branch's, say) needs no mkdocs.yml edit to be built and reachable."""
+    hooks = sys.modules[HOOKS]
+    (tmp_path / "guide").mkdir()
+    for page in ("index.md", "listed.md", "new-page.md", "guide/deep.md"):
+        (tmp_path / page).write_text("# x\n", encoding="utf-8")
+    config = {"nav": [{"Home": "index.md"}, {"Section": [{"Listed": "listed.md"}]}], "plugins": {},
+              "docs_dir": str(tmp_path)}
+    nav = hooks.on_config(config)["nav"]
+    assert nav[-1] == {"More": ["guide/deep.md", "new-page.md"]}
+    assert nav[:2] == [{"Home": "index.md"}, {"Section": [{"Listed": "listed.md"}]}]

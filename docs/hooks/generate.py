@@ -9,7 +9,7 @@ Generated (never written to docs/, never hand-edited):
 * ``reference/api/*.md``: one mkdocstrings page per package (only when the ``mkdocstrings`` plugin is
   configured: ``make docs`` has it, the quick build of tests/test_docs_site.py does not).
 
-Nav: mkdocs.yml lists the pages by section. A docs/*.md page that mkdocs.yml does not list is added
+Nav: mkdocs.yml lists the pages by section. A docs/**/*.md page that mkdocs.yml does not list is added
 under "More" (with a line in the build log), so a new page never breaks the build and is never
 unreachable; move it into its section in mkdocs.yml.
 """
@@ -24,7 +24,7 @@ from pathlib import Path
 log = logging.getLogger("mkdocs.hooks.rotorlab")
 
 API_PACKAGES = {
-    "rotorlab": "Top level: load, Model, errors",
+    "rotorlab": "Top level: rotorlab.load",
     "rotorlab.model": "Model",
     "rotorlab.spec": "Vehicle descriptions (spec)",
     "rotorlab.mbd": "Multibody engine (mbd)",

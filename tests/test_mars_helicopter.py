@@ -31,7 +31,8 @@ def preset_dict() -> dict:
     return parse_document(preset_path("mars-helicopter").read_text(encoding="utf-8"), "yaml")
 
 
-def variant(*, zero_drag: bool = False, upper_only: bool = False, lower_inflow: str | None = None):
+def variant(*, zero_drag: bool = False, upper_only: bool = False, lower_inflow: str | None = None,
+            inflow_distribution: str | None = None):
     """The preset, optionally without profile drag (cd0 = cd1 = cd2 = 0) and/or with the coaxial
     load replaced by its upper rotor alone as a ``rotor_disc`` load (same rotor, hub, speed and
     quadrature). The coaxial load computes its upper rotor as isolated (uniform momentum inflow
@@ -49,7 +50,8 @@ def variant(*, zero_drag: bool = False, upper_only: bool = False, lower_inflow: 
                           "rotor": copy.deepcopy(coax["upper"]), "rotor_speed": coax["rotor_speed"],
                           "collective": "theta_upper", "cyclic_cos": "theta_1c", "cyclic_sin": "theta_1s",
                           "inflow": "uniform", "radial_points": coax["radial_points"],
-                          "azimuth_points": coax["azimuth_points"]}]
+                          "azimuth_points": coax["azimuth_points"],
+                          "inflow_distribution": inflow_distribution or coax["inflow_distribution"]}]
     return rotorlab.build_model(spec_from_dict(data))
 
 
@@ -234,17 +236,16 @@ def test_single_stream_tube_with_the_preset_blade_violates_the_energy_bound(sing
 
 # ---------------------------------------------------------------------------------- modes
 def test_hover_modes(lin):
-    """A free hovering coaxial, rigid blades, uniform inflow, measured eigenvalues [1/s]:
+    """A free hovering coaxial, rigid blades, Coleman's inflow gradient, measured eigenvalues [1/s]:
     0 (×3: x, y, heading); −0.0026 (altitude: the density falls with height, dρ/dh < 0);
     −0.125 (heave subsidence, Z_w = −0.127) and −0.162 (yaw subsidence, N_r = −0.162), nearly
-    uncoupled (N_w = 0.012); −2.30 ± 0.035j (roll and pitch rate subsidence); and the hover
-    oscillations of the horizontal motion, 0.148 ± 0.779j and 0.117 ± 0.796j, both unstable. Each
-    axis alone (cross terms removed) has the classic hover oscillation 0.133 ± 0.787j (speed
-    stability M_u = +0.396 > 0 from the H-force above the centre of mass and the lower rotor's lift
-    asymmetry as the upper wake's edge, at r_c = 0.927, moves over its outer blades); the roll–pitch
-    cross terms of the imperfectly cancelling pair split the two equal axes. (With r_c = 1/√2:
-    −0.0019; −0.150, −0.184 coupled 50/50; −2.05; 0.131 ± 0.399j unstable and −0.063 ± 0.440j
-    stable; one axis 0.034 ± 0.408j.) Asserted here: the structure (neutral modes, subsidences with
+    uncoupled (N_w = 0.012); −2.86 ± 0.025j (roll and pitch rate subsidence); and the hover
+    oscillations of the horizontal motion, 0.344 ± 1.330j and 0.312 ± 1.352j, both unstable. Each
+    axis alone (cross terms removed) has the classic hover oscillation 0.328 ± 1.341j (speed
+    stability M_u = +1.470 > 0: the skewed wake's fore-aft gradient on the rigid blades, with the
+    H-force above the centre of mass and the lower rotor's lift asymmetry); the roll–pitch cross
+    terms of the imperfectly cancelling pair split the two equal axes. (With uniform inflow: −2.30 ±
+    0.035j; 0.148 ± 0.779j and 0.117 ± 0.796j; one axis 0.133 ± 0.787j, M_u = +0.396.) Asserted here: the structure (neutral modes, subsidences with
     their dominant states, two unstable oscillations of the horizontal motion, lateral = longitudinal
     for one axis alone) and the textbook hover cubic for one axis; the measured numbers are pinned in
     test_regression_guard_hover_eigenvalues."""
@@ -303,17 +304,16 @@ def test_hover_modes(lin):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "M_q = L_p measured -2.0224 1/s vs the rigid-blade strip-theory closed form -1.9751 (+2.4 %, criterion 2 %); "
-    "it was -1.9675 (-0.4 %) with wake_contraction 1/sqrt(2). The body rate moves the hubs (0.18 m and 0.08 m "
-    "above the centre of mass) edgewise, and with the upper wake's edge at r_c = 0.927 R on the lower rotor's "
-    "outer blades the speed derivative M_u grew 0.093 -> 0.396; the closed form has no hub translation"))
+    "M_q = L_p measured -2.1928 1/s vs the rigid-blade strip-theory closed form -1.9751 (+11.0 %, criterion 2 %); "
+    "-2.0224 (+2.4 %) with uniform inflow, -1.9675 (-0.4 %) with uniform inflow and wake_contraction 1/sqrt(2). "
+    "The body rate moves the hubs (0.18 m and 0.08 m above the centre of mass) edgewise, and that edgewise "
+    "speed acts through the speed derivative M_u = +1.470 (Coleman's gradient); the closed form has neither"))
 def test_rate_damping_matches_rigid_blade_element_closed_form(preset, hover, lin):
     """Pitch and roll damping of two rigid rotors in hover: a body rate q changes the blade angle
     of attack by −(q/Ω) cos ψ, so each rotor's moment is −N_b ρ a c Ω R⁴ (1 − r_0⁴)/16 per rad/s
     (strip theory, small inflow angles; Padfield 2007, sec. 3.2) and M_q = L_p = −2 × that / I.
-    Measured −2.0224 vs −1.9751 1/s (+2.4 %: the hubs above the centre of mass translate with the
-    rate, and the speed derivative M_u is large with the upper wake's edge on the lower rotor's
-    outer blades; −1.9675, 0.4 %, with r_c = 1/√2)."""
+    Measured −2.1928 vs −1.9751 1/s (+11.0 %: the hubs above the centre of mass translate with the
+    rate, and the speed derivative M_u is large; −2.0224, +2.4 %, with uniform inflow)."""
     load = preset.spec.loads[0]
     rotor = load.upper
     rho, _area = hub_density(preset, hover)
@@ -325,6 +325,36 @@ def test_rate_damping_matches_rigid_blade_element_closed_form(preset, hover, lin
     A = np.asarray(lin.A)
     assert A[names.index("base.wy"), names.index("base.wy")] == pytest.approx(-2 * per_rotor / inertia.iyy, rel=0.02)
     assert A[names.index("base.wx"), names.index("base.wx")] == pytest.approx(-2 * per_rotor / inertia.ixx, rel=0.02)
+
+
+def test_inflow_gradient_pitching_moment_of_a_rigid_rotor_is_the_strip_theory_closed_form(preset, hover):
+    """Why the preset carries Coleman's gradient (docs/mars-helicopter.md): a forward speed u skews
+    the wake, and Coleman's λ_i = λ_0 (1 + tan(χ/2) r cos ψ) gives λ_1c = μ/2 in hover (tan(χ/2) →
+    μ/(2λ_0)). On rigid blades the extra downwash aft, Δα = −λ_1c cos ψ, is not flapped away: strip
+    theory, dL = ½ρ(ΩRr)² c a Δα R dr at x = −rR cos ψ, averaged over the azimuth, gives the hub
+    pitching moment dM_y/du = N_b ρ ΩR c a R² (1 − r_0⁴)/32 per rotor, nose up (derived here, not
+    from rotorlab). The upper rotor alone (rotor_disc rig), Coleman minus uniform inflow at the hover
+    state: measured 0.0356 N m/(m/s) against the closed form's 0.0359 (−0.8 %); with uniform inflow the rotor's
+    own dM_y/du is 0.0019, a twentieth of it."""
+    rho, _area = hub_density(preset, hover)
+    rotor = preset.spec.loads[0].upper
+    omega = preset.spec.parameters[0].value
+    closed_form = (rotor.blades * rho * omega * rotor.radius * rotor.chord * rotor.airfoil.lift_slope
+                   * rotor.radius**2 * (1 - rotor.root_cutout**4) / 32)
+    iv = preset.state_names.index("base.vx")
+
+    def pitch_moment_slope(rig, h=0.05):
+        out = []
+        for vx in (h, -h):
+            x = hover.x.copy()
+            x[iv] = vx
+            out.append(rig.applied_wrenches(0.0, x, hover.u)["fuselage"][1][1])
+        return (out[0] - out[1]) / (2 * h)
+
+    coleman = pitch_moment_slope(variant(upper_only=True, inflow_distribution="coleman"))
+    uniform = pitch_moment_slope(variant(upper_only=True, inflow_distribution="uniform"))
+    assert coleman - uniform == pytest.approx(closed_form, rel=0.03)
+    assert abs(uniform) < 0.1 * closed_form
 
 
 # ------------------------------------------------------------------------ controllability
@@ -364,12 +394,11 @@ def test_lateral_cyclic_rolls_like_longitudinal_cyclic_pitches(lin):
 # ------------------------------------------------------------------------------- simulation
 def test_short_flight_from_trim_follows_the_linear_modes(preset, hover, lin):
     """2 s from the trim at the preset's step (RK4, dt = 0.01 s; fastest mode −2.30 1/s): unperturbed,
-    the body stays put (< 1e-6 m, 1e-6 rad); with a 0.05 m/s forward gust it drifts 0.074 m and
-    pitches 12 mrad, and every in-plane state follows the linear model e^{At} δξ₀ to within 1 % of
-    its response (measured ≤ 3e-4 relative). The vertical states have no linear response (hover
-    symmetry); their nonlinear response is second order in the gust: v_z = 1.97e-4 m/s at 0.05 m/s
-    and 4.93e-5 m/s at 0.025 m/s (ratio 4.00; the lower rotor's thrust changes as the wake edge
-    moves over it)."""
+    the body stays put (< 1e-6 m, 1e-6 rad); with a 0.05 m/s forward gust it drifts 0.021 m and
+    pitches 23 mrad nose up (the speed stability), and every in-plane state follows the linear model
+    e^{At} δξ₀ to within 1 % of its response (measured x 2.4e-4, pitch 9e-5 relative). The vertical
+    states have no linear response (hover symmetry); their nonlinear response is second order in
+    the gust: v_z = −3.72e-4 m/s at 0.05 m/s and −9.31e-5 m/s at 0.025 m/s (ratio 4.00)."""
     inputs = dict(zip(preset.input_names, hover.u))
     still = preset.simulate(2.0, x0=hover.x, inputs=inputs, compiled=False)
     assert still.success
@@ -401,9 +430,9 @@ def test_short_flight_from_trim_follows_the_linear_modes(preset, hover, lin):
         tol = 0.01 * max(abs(d[names.index(n)]) for n in group)
         for name in group:
             assert nonlinear[name] == pytest.approx(d[names.index(name)], abs=tol), name
-    assert 0.05 < abs(nonlinear["base.x"]) < 0.2 and abs(nonlinear["base.dtheta_y"]) < 0.02
+    assert 0.01 < abs(nonlinear["base.x"]) < 0.05 and 0.01 < nonlinear["base.dtheta_y"] < 0.04
     assert abs(d[names.index("base.z")]) < 1e-12 and abs(d[names.index("base.vz")]) < 1e-12
-    assert abs(nonlinear["base.z"]) < 1e-4 and abs(nonlinear["base.vz"]) < 1e-2 * gust
+    assert abs(nonlinear["base.z"]) < 0.1 * abs(nonlinear["base.x"]) and abs(nonlinear["base.vz"]) < 1e-2 * gust
     x0[preset.state_names.index("base.vx")] -= gust / 2
     half = preset.simulate(2.0, x0=x0, inputs=inputs, compiled=False)
     assert nonlinear["base.vz"] / half["base.vz"][-1] == pytest.approx(4.0, rel=0.05)
@@ -448,11 +477,11 @@ def test_regression_guard_hover_eigenvalues(lin):
     pairs = sorted((m for m in table if m.pair), key=lambda m: m.eigenvalue.real)
     rate = [m for m in pairs if m.eigenvalue.real < -1.0]
     slower, faster = (m for m in pairs if m.eigenvalue.real > -1.0)
-    assert rate[0].eigenvalue.real == pytest.approx(-2.30, abs=0.02)
-    assert abs(slower.eigenvalue - (0.1174 + 0.7955j)) < 2e-3 or abs(slower.eigenvalue - (0.1174 - 0.7955j)) < 2e-3
-    assert abs(faster.eigenvalue - (0.1479 + 0.7794j)) < 2e-3 or abs(faster.eigenvalue - (0.1479 - 0.7794j)) < 2e-3
+    assert rate[0].eigenvalue.real == pytest.approx(-2.862, abs=0.02)
+    assert abs(slower.eigenvalue - (0.3121 + 1.3515j)) < 2e-3 or abs(slower.eigenvalue - (0.3121 - 1.3515j)) < 2e-3
+    assert abs(faster.eigenvalue - (0.3438 + 1.3297j)) < 2e-3 or abs(faster.eigenvalue - (0.3438 - 1.3297j)) < 2e-3
     names = list(lin.state_names)
     lon = [names.index(s) for s in ("base.x", "base.dtheta_y", "base.vx", "base.wy")]
     lam_lon = np.linalg.eigvals(np.asarray(lin.A)[np.ix_(lon, lon)])
-    assert max(lam_lon.real) == pytest.approx(0.133, abs=0.005)
-    assert max(abs(lam_lon.imag)) == pytest.approx(0.787, abs=0.005)
+    assert max(lam_lon.real) == pytest.approx(0.328, abs=0.005)
+    assert max(abs(lam_lon.imag)) == pytest.approx(1.341, abs=0.005)

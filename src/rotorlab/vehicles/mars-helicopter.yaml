@@ -8,7 +8,8 @@ name: mars-helicopter
 description: >
   Ingenuity-like coaxial helicopter (1.8 kg, R = 0.605 m, two 2-bladed counter-rotating rotors
   0.1 m apart at 2537 rpm) in the NASA GRC Mars atmosphere with g = 3.71 m/s^2. Rigid blades
-  (no flapping), uniform momentum inflow per rotor and per wake zone of the lower rotor, a
+  (no flapping), momentum inflow per rotor and per wake zone of the lower rotor with Coleman's
+  fore-aft gradient of the skewed wake, a
   low-Reynolds-number airfoil polar. Controls: upper and lower collective, cyclic shared by both
   rotors. Input defaults are the hover trim at 5 m.
 environment: {preset: mars}
@@ -44,6 +45,9 @@ loads:
     # each wake zone of the lower rotor with its own momentum balance (docs/mars-helicopter.md:
     # ideal single-stream-tube theory assumes uniform disc loading, which these blades do not have)
     lower_inflow: two_zone
+    # the skewed wake's fore-aft gradient (Coleman): with rigid blades it sets the speed stability M_u
+    # (docs/mars-helicopter.md#inflow-gradient-why-coleman)
+    inflow_distribution: coleman
     rotor_speed: rotor_speed
     collective_upper: theta_upper
     collective_lower: theta_lower

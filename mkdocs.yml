@@ -100,6 +100,7 @@ nav:
       - Sweeps: sweeps.md
       - Animation: animation.md
       - Performance: performance.md
+      - Reinforcement learning: rl.md
   - Reference:
       - The command line: cli.md
       - Command reference: reference/cli.md

@@ -35,6 +35,7 @@ API_PACKAGES = {
     "rotorlab.estimation": "Estimation (estimation)",
     "rotorlab.ident": "Identification (ident)",
     "rotorlab.sweeps": "Sweeps (sweeps)",
+    "rotorlab.rl": "Reinforcement learning (rl)",
     "rotorlab.studies": "Seed studies (studies)",
     "rotorlab.plots": "Plots (plots)",
     "rotorlab.errors": "Errors",

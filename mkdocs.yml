@@ -59,6 +59,9 @@ plugins:
           paths: [src]
           options:
             docstring_style: numpy
+            docstring_options:
+              warn_unknown_params: false    # a class documents its **options keys under Parameters
+              warn_missing_types: false
             show_source: false
             show_submodules: true
             members_order: source

@@ -60,6 +60,8 @@ class RotorlabEnv(gym.Env):
     compiled : bool, optional
         As ``simulate``: None native code when a compiler works, False the CasADi VM.
 
+    Notes
+    -----
     The observation is the state (in ``metadata['observation_names']`` order, units in
     ``metadata['observation_units']``), followed by the reward's extra channels (tracking errors).
     ``reset`` options: ``parameters`` (mapping, over the drawn values) and ``state`` (mapping over the

@@ -23,8 +23,11 @@ from rotorlab.spec.vehicle import VehicleSpec
 from rotorlab.vehicles import load_preset, preset_names
 
 # presets built with their loads (each under ~0.3 s); the others without (see the module docstring)
+FREE_BEAM = {"length": 0.3, "mass_per_length": 0.1, "bending_stiffness_z": 0.05, "bending_stiffness_y": 0.08,
+             "modes_z": 2, "modes_y": 1, "tip_mass": 0.02, "tip_inertia": [1e-5, 2e-5, 3e-5],
+             "polar_inertia_per_length": 1e-5}
 WITH_LOADS = {"free-rigid-body", "flapping-rotor-demo", "simple-helicopter-report", "spherical-double-pendulum"}
-FLEXIBLE = {"xsf-flexible-quadrotor"}          # modal bodies: the recursion falls back to the products
+FLEXIBLE = {"xsf-flexible-quadrotor"}          # modal bodies on rigid and flexible parents, a hub on a beam
 
 
 @functools.cache
@@ -41,7 +44,7 @@ def _recursive_model(name: str):
 
 
 def test_every_preset_is_checked():
-    """The lists above name presets that exist, and every tree preset is either rigid or known flexible."""
+    """The lists above name presets that exist, and the flexible presets are the ones with modal bodies."""
     names = set(preset_names())
     assert WITH_LOADS <= names and FLEXIBLE <= names
     for name in names:
@@ -51,10 +54,11 @@ def test_every_preset_is_checked():
         assert has_modes == (name in FLEXIBLE), name
 
 
-@pytest.mark.parametrize("name", sorted(set(preset_names()) - FLEXIBLE))
+@pytest.mark.parametrize("name", sorted(preset_names()))
 def test_recursive_mass_matrix_and_forces_equal_the_vtm_products(name, rng):
+    """At random states (the flexible preset's modal coordinates and rates included)."""
     model = _recursive_model(name)
-    assert (model.mass_matrix, model.mass_matrix_fallback) == ("recursive", "")
+    assert model.mass_matrix == "recursive"
     nv = model.nv
     for _ in range(3):
         x = random_state(model, rng)
@@ -76,7 +80,9 @@ def _mixed_tree():
     """Every joint type of the tree on a free base, with the ones no preset has: a prismatic joint
     off the parent's centre of mass with turned joint frames on both sides, a universal joint with one axis driven by
     a sine, a prescribed rotation-then-translation chain, a fixed joint, two branches on one body,
-    products of inertia and points off the centre of mass."""
+    products of inertia and points off the centre of mass; and a second root, a free flexible beam
+    (modal rates in its own columns) carrying a body on a revolute joint along its span (the child's
+    velocity depends on the beam's modal rates)."""
     def body(name, m, pts):
         return {"name": name, "mass": m, "inertia": {"ixx": 0.02 * m, "iyy": 0.03 * m, "izz": 0.025 * m,
                                                    "ixy": 0.002 * m, "ixz": -0.001 * m, "iyz": 0.0015 * m},
@@ -87,7 +93,8 @@ def _mixed_tree():
                                                                       "unit": "rad/s^2"}],
         "bodies": [body("base", 3.0, {"a": [0.3, -0.1, 0.2], "b": [-0.2, 0.25, 0.1]}),
                    body("slider", 0.8, {"c": [0.05, 0.1, -0.2]}), body("gimbal", 0.5, {"p": [0.1, 0.0, 0.05]}),
-                   body("rotor", 0.4, {"q": [0.0, 0.2, 0.0]}), body("tip", 0.2, {"r": [0.02, -0.03, 0.1]})],
+                   body("rotor", 0.4, {"q": [0.0, 0.2, 0.0]}), body("tip", 0.2, {"r": [0.02, -0.03, 0.1]}),
+                   {"name": "floater", "beam": FREE_BEAM}, body("pod", 0.05, {"s": [0.01, 0.02, -0.03]})],
         "joints": [
             {"name": "float", "type": "free", "parent": "world", "child": "base"},
             {"name": "rail", "type": "prismatic", "parent": "base", "child": "slider", "parent_point": "a",
@@ -107,12 +114,16 @@ def _mixed_tree():
                   "signal": {"type": "sine", "amplitude": 0.05, "frequency_hz": 2.0}}]},
             {"name": "weld", "type": "fixed", "parent": "rotor", "child": "tip", "parent_point": [0.3, 0, 0],
              "parent_rotation": [{"axis": "y", "angle_deg": 40}], "child_point": "r"},
+            {"name": "drift", "type": "free", "parent": "world", "child": "floater"},
+            {"name": "pin", "type": "revolute", "parent": "floater", "child": "pod", "parent_point": [0.2, 0.0, 0.0],
+             "parent_rotation": [{"axis": "x", "angle_deg": 35}], "child_point": "s", "axis": "z",
+             "spring": {"stiffness": 2.0}},
         ]}
 
 
 def test_recursive_evaluation_equals_the_products_for_every_joint_type(rng):
     model = rotorlab.build_model(spec_from_dict(_mixed_tree()))
-    assert model.mass_matrix == "recursive" and model.nv == 6 + 1 + 1
+    assert model.mass_matrix == "recursive" and model.nv == 6 + 1 + 1 + 6 + 3 + 1
     for _ in range(4):
         x = random_state(model, rng)
         u = model.default_input() + rng.standard_normal(model.nu)
@@ -124,13 +135,6 @@ def test_recursive_evaluation_equals_the_products_for_every_joint_type(rng):
         m_vtm, f_vtm = H_S.T @ m_H @ H_S, H_S.T @ (f_H - m_H @ hdot)
         np.testing.assert_allclose(m_S, m_vtm, rtol=0, atol=1e-10 * np.abs(m_vtm).max())
         np.testing.assert_allclose(f_S, f_vtm, rtol=0, atol=1e-10 * max(1.0, np.abs(f_vtm).max()))
-
-
-@pytest.mark.parametrize("name", sorted(FLEXIBLE))
-def test_flexible_preset_falls_back_to_the_vtm_products(name):
-    model = _recursive_model(name)
-    assert model.mass_matrix == "vtm"
-    assert "flexible" in model.mass_matrix_fallback and "'" in model.mass_matrix_fallback   # names the body
 
 
 def _double_pendulum(m1, m2, l1, l2, mass_matrix):

@@ -58,10 +58,8 @@ class Model:
         self._free_joints = info["free_joints"]
         self._aux = info["aux_states"]
         self.formulation: str = info.get("formulation", "tree")
-        # how m^S, f^S are evaluated ('vtm' products or 'recursive'; None for 'lagrange') and why a
-        # requested 'recursive' fell back to 'vtm' ('' otherwise); docs/method.md
+        # how m^S, f^S are evaluated: 'recursive' or the 'vtm' products (None for 'lagrange'); docs/method.md
         self.mass_matrix: str | None = info.get("mass_matrix")
-        self.mass_matrix_fallback: str = info.get("mass_matrix_fallback", "")
         self.nq = len(self._q_coords)
         self.nv = len(self._v_coords)
         self.nz = len(self._aux)

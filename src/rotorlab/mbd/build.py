@@ -99,6 +99,5 @@ def build_functions(spec: VehicleSpec, *, environment: Any = None,
         "xdot_expr": (args, xdot),
         "aux_states": [(st.name, st.unit, st.initial, st.description) for st in eq.aux_states],
         "mass_matrix": eq.mass_matrix,
-        "mass_matrix_fallback": eq.fallback,
     }
     return fns, info

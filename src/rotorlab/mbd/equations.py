@@ -56,7 +56,6 @@ class VTMEquations:
     zdot: ca.SX
     aux_states: list
     mass_matrix: str = "vtm"  # how m^S, f^S were evaluated: 'vtm' (H_Sᵀ m^H H_S) or 'recursive'
-    fallback: str = ""        # why 'recursive' was asked for and 'vtm' used ("" otherwise)
 
 
 def _total_wrenches(tree: KinematicTree, environment: Any, load_functions: Mapping[str, Callable]) -> tuple[dict, list]:
@@ -112,8 +111,7 @@ def velocity_transformation_equations(tree: KinematicTree, environment: Any = No
 
     ``mass_matrix`` 'vtm' forms m^S = H_Sᵀ m^H H_S and f^S = H_Sᵀ (f^H − m^H (Ḣ_S S + Ḣ_S̄)) as
     products; 'recursive' the same two by composite-rigid-body inertias and a backward force pass
-    along the tree (:mod:`rotorlab.mbd.recursive`), falling back to 'vtm' for a tree with a flexible
-    body (``VTMEquations.fallback`` says why).
+    along the tree (:mod:`rotorlab.mbd.recursive`), the same values.
 
     ``environment`` (an object with ``state_at(p_W)``, ``wind_velocity(t, p_W)`` and ``still_air``,
     e.g. :class:`rotorlab.aero.atmosphere.Environment`; None when no load reads it) and
@@ -148,9 +146,7 @@ def velocity_transformation_equations(tree: KinematicTree, environment: Any = No
 
     if mass_matrix not in MASS_MATRIX_EVALUATIONS:
         raise BuildError(f"mass_matrix must be one of {', '.join(MASS_MATRIX_EVALUATIONS)}, got {mass_matrix!r}")
-    fallback = tree.recursion_blocker if mass_matrix == "recursive" else ""
-    used = "vtm" if fallback else mass_matrix
-    if used == "recursive":
+    if mass_matrix == "recursive":
         m_S = composite_rigid_body_mass_matrix(tree, m_blocks)
         sizes = [M.size1() for M in m_blocks]
         starts = [sum(sizes[:k]) for k in range(len(sizes))]
@@ -167,4 +163,4 @@ def velocity_transformation_equations(tree: KinematicTree, environment: Any = No
         wrenches[name] = tree.substitute_signals(wrenches[name])
     H, H_S, H_Sbar, Hdot_terms, m_H, f_H, m_S, f_S, qdot, vdot, zdot = exprs
     return VTMEquations(H, H_S, H_Sbar, Hdot_terms, m_H, f_H, m_S, f_S, qdot, vdot, wrenches, z, zdot, aux,
-                        used, fallback)
+                        mass_matrix)

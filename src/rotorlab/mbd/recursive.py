@@ -20,10 +20,17 @@ first moment and inertia about the frame origin, matrix [[m 1, −h̃], [h̃, Ī
     h_P = m r + R h,   Ī_P = R Ī Rᵀ + (m r·r + 2 r·R h) 1 − m r rᵀ − r (R h)ᵀ − (R h) rᵀ
 
 (the parallel-axis theorem about a point off the centre of mass; Featherstone ch. 2, spatial
-inertia under a change of frame). The result
-equals the VTM product to round-off; the graph grows as the number of (body, ancestor) pairs instead
-of bodies² × rows of H_S. Bodies with modal coordinates are not handled: a model with one falls back
-to the VTM product (``KinematicTree.recursion_blocker``).
+inertia under a change of frame).
+
+Flexible (modal) bodies: a body's velocity block is y = [V'; Ω'; ḟ] and its modal rates are its own
+columns of S. A child's [V'; Ω'] depends on its parent's y through [X, W] (W = ∂[V'; Ω']/∂ḟ_P, the
+deformed attachment frame), never the child's ḟ on its parent, so only the child's 6 × 6 rigid block
+of I^c reaches the parent: I^c_P += [X, W]ᵀ I^c_C[0:6, 0:6] [X, W], and forces move up as
+[X, W]ᵀ F[0:6]. The rigid block keeps the (m, h, Ī) form; the modal rows C (n × 6) and D (n × n) of
+a flexible composite are held as matrices.
+
+The result equals the VTM product to round-off; the graph grows as the number of (body, ancestor)
+pairs instead of bodies² × rows of H_S.
 """
 
 from __future__ import annotations
@@ -84,12 +91,43 @@ def _inertia_times(m: ca.SX, h: ca.SX, Iv: ca.SX, S: ca.SX) -> ca.SX:
     return ca.horzcat(*[step(m, h, Iv, S[:, k]) for k in range(S.size2())]) if S.size2() else ca.SX(6, 0)
 
 
-def _body_inertia(block: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """(m, h, Ī) of a 6 × 6 body mass block [[m 1, −h̃], [h̃, Ī]] (rigid: h = 0 at the centre of mass),
-    Ī by its lower triangle."""
+def _body_inertia(block: ca.SX) -> list:
+    """[m, h, Ī, C, D] of a body mass block [[m 1, −h̃, C_Vᵀ], [h̃, Ī, C_Ωᵀ], [C_V, C_Ω, D]] (rigid: h = 0
+    at the centre of mass, no modal rows), Ī by its lower triangle, C = [C_V, C_Ω] (n × 6), D (n × n)."""
     J = block[3:6, 3:6]
-    return block[0, 0], ca.vertcat(block[5, 1], block[3, 2], block[4, 0]), \
-        ca.vertcat(J[0, 0], J[1, 0], J[2, 0], J[1, 1], J[2, 1], J[2, 2])
+    n = block.size1() - 6
+    return [block[0, 0], ca.vertcat(block[5, 1], block[3, 2], block[4, 0]),
+            ca.vertcat(J[0, 0], J[1, 0], J[2, 0], J[1, 1], J[2, 1], J[2, 2]),
+            block[6:, 0:6] if n else None, block[6:, 6:] if n else None]
+
+
+def _rigid_block(m: ca.SX, h: ca.SX, Iv: ca.SX) -> ca.SX:
+    """The 6 × 6 matrix [[m 1, −h̃], [h̃, Ī]]."""
+    hx = ca.skew(h)
+    Ib = ca.vertcat(ca.horzcat(Iv[0], Iv[1], Iv[2]), ca.horzcat(Iv[1], Iv[3], Iv[4]), ca.horzcat(Iv[2], Iv[4], Iv[5]))
+    return ca.vertcat(ca.horzcat(m * ca.SX.eye(3), -hx), ca.horzcat(hx, Ib))
+
+
+def _motion_transform(R: ca.SX, r: ca.SX) -> ca.SX:
+    """X_CP = [[Rᵀ, −Rᵀ r̃], [0, Rᵀ]]."""
+    return ca.vertcat(ca.horzcat(R.T, -R.T @ ca.skew(r)), ca.horzcat(ca.SX(3, 3), R.T))
+
+
+def _times_inertia(comp: list, S: ca.SX) -> ca.SX:
+    """I^c S for a composite [m, h, Ī, C, D] and motions S (6 + n rows)."""
+    m, h, Iv, C, D = comp
+    F = _inertia_times(m, h, Iv, S[0:6, :])
+    if C is None:
+        return F
+    return ca.vertcat(F + C.T @ S[6:, :], C @ S[0:6, :] + D @ S[6:, :])
+
+
+def _force_up(F: ca.SX, link) -> ca.SX:
+    """[X_CP, W]ᵀ F[0:6]: a child's spatial forces (and modal rows, which stay with the child) moved
+    to the parent's velocity coordinates [V'; Ω'; ḟ_P]."""
+    F6 = F[0:6, :]
+    up = _force_to_parent(F6, link.R_PC, link.r_PC)
+    return up if link.W is None else ca.vertcat(up, link.W.T @ F6)
 
 
 def composite_rigid_body_mass_matrix(tree: KinematicTree, m_blocks: list[ca.SX]) -> ca.SX:
@@ -102,9 +140,15 @@ def composite_rigid_body_mass_matrix(tree: KinematicTree, m_blocks: list[ca.SX])
         link = links[n]
         if link.parent is None:
             continue
-        mc, hc, Ic = _to_parent(*comp[n], link.R_PC, link.r_PC)
-        mp, hp, Ip = comp[link.parent]
-        comp[link.parent] = (mp + mc, hp + hc, Ip + Ic)
+        m, h, Iv = comp[n][:3]            # only the child's [V'; Ω'] block reaches its parent
+        mc, hc, Ic = _to_parent(m, h, Iv, link.R_PC, link.r_PC)
+        parent = comp[link.parent]
+        parent[0], parent[1], parent[2] = parent[0] + mc, parent[1] + hc, parent[2] + Ic
+        if link.W is not None:            # a flexible parent: its modal rows see the child through W
+            IX = _rigid_block(m, h, Iv) @ _motion_transform(link.R_PC, link.r_PC)
+            IW = _rigid_block(m, h, Iv) @ link.W
+            parent[3] = parent[3] + link.W.T @ IX
+            parent[4] = parent[4] + link.W.T @ IW
     entries: dict[tuple[int, int], ca.SX] = {}
 
     def put(rows, cols, block, diagonal=False):
@@ -119,11 +163,11 @@ def composite_rigid_body_mass_matrix(tree: KinematicTree, m_blocks: list[ca.SX])
         link = links[n]
         if not link.v_index:
             continue
-        F = _inertia_times(*comp[n], link.S)
+        F = _times_inertia(comp[n], link.S)
         put(link.v_index, link.v_index, link.S.T @ F, diagonal=True)
         k = n
         while links[k].parent is not None:
-            F = _force_to_parent(F, links[k].R_PC, links[k].r_PC)
+            F = _force_up(F, links[k])
             k = links[k].parent
             if links[k].v_index:
                 put(links[k].v_index, link.v_index, links[k].S.T @ F)
@@ -144,7 +188,7 @@ def recursive_generalized_forces(tree: KinematicTree, g_blocks: list[ca.SX]) -> 
     for n in reversed(order):
         link = links[n]
         if link.parent is not None:
-            G[link.parent] = G[link.parent] + _force_to_parent(G[n], link.R_PC, link.r_PC)
+            G[link.parent] = G[link.parent] + _force_up(G[n], link)
     f_S = [None] * tree.v.numel()
     for n in order:
         link = links[n]

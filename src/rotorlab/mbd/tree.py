@@ -64,7 +64,10 @@ class Link:
     axes): the spatial motion transform of Featherstone, *Rigid Body Dynamics Algorithms* (2008),
     ch. 2, in the engine's [linear; angular] order. ``S`` (6 × k, child axes) are the joint's motion
     subspace columns of its free rates ``v_index``; ``parent`` None for a root (a joint to the world
-    or a free joint, whose child's velocity is its own coordinates: S = I)."""
+    or a free joint, whose child's velocity is its own coordinates: S = I). A flexible child's modal
+    rates are its own columns too (identity rows under the twist), and on a flexible parent the
+    child's [V'; Ω'] also depends on the parent's modal rates through the deformed attachment frame:
+    H_C = [X_CP, W] H_P + S ṡ + ...."""
 
     body: str
     parent: str | None
@@ -72,6 +75,7 @@ class Link:
     r_PC: ca.SX | None
     v_index: list[int]
     S: ca.SX
+    W: ca.SX | None = None      # ∂[V'_C; Ω'_C]/∂ḟ_P (6 × n_P) on a flexible parent, else None
 
 
 @dataclass
@@ -94,7 +98,6 @@ class KinematicTree:
     spring_energy: ca.SX = field(default_factory=lambda: ca.SX(0))
     derived: dict[str, ca.SX] = field(default_factory=dict)   # derived signals, set with the loads
     links: dict[str, Link] = field(default_factory=dict)     # per body, for mbd/recursive.py
-    recursion_blocker: str = ""          # why the recursive m^S cannot be used ("" when it can)
 
     def substitute_signals(self, exprs: list) -> list:
         """Replace the prescribed-signal placeholders by their expressions in (t, q, u, p)."""
@@ -259,7 +262,11 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
     free_joints = []
     spring_energy = ca.SX(0)
     links: dict[str, Link] = {}
-    blocker = ""
+
+    def modal_columns(name) -> list[int]:
+        if name not in modal_index:
+            return []
+        return list(range(modal_index[name][1], modal_index[name][1] + modal_data[name].n_modes))
 
     def make_body(name, R_WB, p_W, v_B, w_B) -> BodyKinematics:
         b = specs[name]
@@ -294,9 +301,8 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
                 qdot[qi + 3 + k] = qd[k]
             bodies[j.child] = make_body(j.child, R, q[qi: qi + 3], vB, wB)
             free_joints.append((j.name, j.child, qi))
-            links[j.child] = Link(j.child, None, None, None, list(range(vi, vi + 6)), ca.SX.eye(6))
-            if bodies[j.child].n_modes and not blocker:
-                blocker = f"body {j.child!r} is flexible (modal coordinates)"
+            own = list(range(vi, vi + 6)) + modal_columns(j.child)
+            links[j.child] = Link(j.child, None, None, None, own, ca.SX.eye(len(own)))
             continue
 
         # parent kinematics (the world is fixed)
@@ -353,15 +359,18 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
         w_C = R_PC.T @ wP + R_AC.T @ w_A + w_rel_C
         v_C = R_PC.T @ (vP + ca.cross(wP, r_PC) + rdot_PC)
         bodies[j.child] = make_body(j.child, R_WP @ R_PC, p_WP + R_WP @ r_PC, v_C, w_C)
-        if bodies[j.child].n_modes or (parent_body is not None and parent_body.n_modes):
-            blocker = blocker or f"body {(j.child if bodies[j.child].n_modes else j.parent)!r} is flexible " \
-                                 f"(modal coordinates)"
-        else:
-            # the joint's own motion in child axes (R_PA = I, ṙ_A = 0, ω_A = 0 on a rigid parent):
-            # Ω_rel = R_CJ ω, V_rel = R_PCᵀ ṙ_AC = R_CJ Rᵀ ṫ − Ω_rel × p_CJ (R_PCᵀ R_PJ = R_CJ Rᵀ)
-            twist = ca.vertcat(R_CJ @ (chain.R.T @ chain.tdot) - ca.cross(w_rel_C, p_CJ), w_rel_C)
-            S_cols = ca.jacobian(twist, ca.vertcat(*[v[i] for i in own_v])) if own_v else ca.SX(6, 0)
-            links[j.child] = Link(j.child, None if parent_body is None else j.parent, R_PC, r_PC, own_v, S_cols)
+        # the joint's own motion in child axes: Ω_rel = R_CJ ω, V_rel = R_PCᵀ R_PA ṙ_AC = R_ACᵀ ṙ_AC
+        # = R_CJ Rᵀ ṫ − Ω_rel × p_CJ (R_ACᵀ R_PJ = R_CJ Rᵀ); then the child's own modal rates
+        twist = ca.vertcat(R_CJ @ (chain.R.T @ chain.tdot) - ca.cross(w_rel_C, p_CJ), w_rel_C)
+        S_cols = ca.jacobian(twist, ca.vertcat(*[v[i] for i in own_v])) if own_v else ca.SX(6, 0)
+        modal = modal_columns(j.child)
+        if modal:
+            S_cols = ca.diagcat(S_cols, ca.SX.eye(len(modal)))
+        W = None
+        if parent_body is not None and parent_body.n_modes:
+            W = ca.jacobian(ca.vertcat(v_C, w_C), parent_body.fdot)
+        links[j.child] = Link(j.child, None if parent_body is None else j.parent, R_PC, r_PC, own_v + modal,
+                              S_cols, W)
 
         # spring-dampers as equal and opposite wrenches on child and parent (seed 000, eqs. 26-27)
         for k, m in enumerate(j.motions()):
@@ -390,5 +399,5 @@ def build_tree(spec: VehicleSpec) -> KinematicTree:
         spec=spec, t=t, q=q, v=v, u=u, p=p, q_coords=q_coords, v_coords=v_coords,
         bodies=bodies, body_order=[j.child for j in order], qdot=ca.vertcat(*qdot),
         signals=signals, joint_wrenches=joint_wrenches, free_joints=free_joints,
-        symbol_values=symbol_values, spring_energy=spring_energy, links=links, recursion_blocker=blocker,
+        symbol_values=symbol_values, spring_energy=spring_energy, links=links,
     )

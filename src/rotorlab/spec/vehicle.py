@@ -123,7 +123,7 @@ class VehicleSpec(BaseModel):
                             "multipliers; admits closed kinematic loops and spherical joints); docs/formulations.md")
     mass_matrix: Literal["recursive", "vtm"] = Field(
         "recursive", description="How formulation 'tree' evaluates m^S and f^S: 'recursive' (composite-rigid-body "
-                                 "inertias along the tree, the default; a model with a flexible body uses 'vtm') or "
+                                 "inertias along the tree, the default) or "
                                  "'vtm' (the products H_Sᵀ m^H H_S and H_Sᵀ(f^H − m^H Ḣ)); the same values; "
                                  "docs/method.md")
     stabilization: StabilizationSpec = Field(default_factory=StabilizationSpec,

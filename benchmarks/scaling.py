@@ -138,7 +138,7 @@ def measure_model(kind: str, n: int, spec: VehicleSpec, mass_matrix: str, compil
     model = Model(spec)
     build_s = time.perf_counter() - t0
     xdot = model.functions["xdot"]
-    row = {"kind": kind, "N": n, "mm": mass_matrix, "used": model.mass_matrix, "dof": model.nv, "build_s": build_s,
+    row = {"kind": kind, "N": n, "mm": model.mass_matrix, "dof": model.nv, "build_s": build_s,
            "xdot_ops": xdot.n_instructions(), "mS_ops": _mass_matrix_ops(model),
            "reduced_ops": model.functions["reduced"].n_instructions()}
     n_eval = 200
@@ -196,9 +196,8 @@ def _describe(r: dict) -> str:
     if "compile_s" in r:
         extra = (f", compile {r['compile_s']:.1f} s ({r['c_bytes'] / 1e3:.0f} kB C, {r['flags']}), "
                  f"{r['native_us']:.2f} µs/ẋ gcc")
-    used = "" if r["used"] == r["mm"] else f" (fell back to {r['used']})"
     return (f"build {r['build_s'] * 1e3:.0f} ms, ẋ {r['xdot_ops']} ops, m^S {r['mS_ops']} ops, "
-            f"(m^S, f^S) {r['reduced_ops']} ops, {r['vm_us']:.1f} µs/ẋ VM{extra}{used}")
+            f"(m^S, f^S) {r['reduced_ops']} ops, {r['vm_us']:.1f} µs/ẋ VM{extra}")
 
 
 def main(argv=None):

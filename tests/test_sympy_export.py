@@ -12,6 +12,7 @@ from typer.testing import CliRunner
 import rotorlab
 from rotorlab.cli.app import app
 from rotorlab.mbd.sympy_export import function_to_sympy, reduced_equations_sympy, symbolic_load_spec
+from rotorlab.spec import spec_from_dict
 
 PRESET = "coaxial-fixed-pitch"
 
@@ -67,10 +68,15 @@ def test_every_translated_operation_evaluates_like_casadi(rng):
         np.testing.assert_allclose(_evaluate(diag, [sa, *sb], [va, *vb]), ref[1], rtol=1e-13, atol=1e-13)
 
 
-def test_whole_model_graph_with_rotor_loads_translates_exactly(model, rng):
-    """The full reduced equations of the preset, rotor aerodynamics included (≈ 14 000 operations:
-    blade-element quadrature, inflow Newton iterations, wake boundary), translated with shared
-    subexpressions and evaluated: equal to CasADi to 1e-10 relative."""
+def test_whole_model_graph_with_rotor_loads_translates_exactly(rng):
+    """The full reduced equations of the preset, rotor aerodynamics included (blade-element
+    quadrature, inflow Newton iterations, wake boundary), translated with shared subexpressions and
+    evaluated: equal to CasADi to 1e-10 relative. On a coarser quadrature (3 radial × 4 azimuth
+    points instead of 8 × 12): the same kinds of operation, an eighth of the graph (the preset's
+    ≈ 14 000 operations took minutes of the suite)."""
+    data = rotorlab.load(PRESET).spec.model_dump(mode="json")
+    data["loads"][0].update(radial_points=3, azimuth_points=4)
+    model = rotorlab.build_model(spec_from_dict(data))
     eq = reduced_equations_sympy(model, symbolic_loads=False)
     assert len(eq.shared) > 100                     # the rotor graph is kept as shared subexpressions
     evaluate = eq.lambdify()

@@ -339,15 +339,24 @@ def reduced_equations_sympy(model, *, symbolic_loads: bool = True, simplify: boo
     -------
     ReducedEquations
         Symbols: ``t``, the state names (``base.vx``, ``C.tilt_pitch``, ...), the input names (with
-        the symbolic wrenches), the parameter names.
+        the symbolic wrenches), the parameter names. Made once per description and option pair and
+        shared by every model of that description in the process (``Model.derived``): the
+        simplification takes minutes for rotor models, and sympy expressions are immutable.
     """
     if hasattr(model, "require_tree"):
         model.require_tree("the symbolic reduced equations")
-    from ..model import build_model
-
     if simplify and not symbolic_loads and model.spec.loads:
         raise ValueError("simplify=True needs symbolic_loads=True: the loads' own graphs (iterated inflow, "
                          "quadrature) are kept as shared subexpressions, not simplified")
+    make = lambda m: _reduced_equations_sympy(m, symbolic_loads, simplify)     # noqa: E731
+    if hasattr(model, "derived"):
+        return model.derived(("reduced_equations_sympy", symbolic_loads, simplify), make)
+    return make(model)
+
+
+def _reduced_equations_sympy(model, symbolic_loads: bool, simplify: bool) -> ReducedEquations:
+    from ..model import build_model
+
     t0 = time.perf_counter()
     load_inputs: list[str] = []
     if symbolic_loads and model.spec.loads:

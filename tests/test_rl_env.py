@@ -19,6 +19,7 @@ import rotorlab  # noqa: E402
 from rotorlab.analysis import TrimTarget, trim  # noqa: E402
 from rotorlab.errors import DimensionError, SpecError  # noqa: E402
 from rotorlab.rl import HoverReward, RotorlabEnv, RotorlabVectorEnv, TrackingReward  # noqa: E402
+from rotorlab.spec import spec_from_dict  # noqa: E402
 
 PRESET = "intermeshing-quadrotor-disc"
 BOUNDS = {"rotor_speed": (170.0, 210.0), "aileron": (-0.05, 0.05), "elevator": (-0.05, 0.05),
@@ -253,3 +254,24 @@ def test_bad_input_gives_one_line_errors(quad, hover):
         with pytest.raises(kind, match=text) as err:
             call()
         assert "\n" not in str(err.value)
+
+
+def test_the_vehicle_files_input_bounds_are_the_default_action_space(quad, hover):
+    """An input's ``bounds`` in the vehicle description is its actuator range: the action space's
+    physical range where ``action_bounds`` names none (an explicit one still wins), and it leaves the
+    spec hash (the equations) unchanged. The normalized action +1 holds the input at its upper bound."""
+    data = quad.spec.model_dump(mode="json")
+    for entry in data["inputs"]:
+        if entry["name"] == "aileron":
+            entry["bounds"] = [-0.08, 0.08]
+    bounded = rotorlab.build_model(spec_from_dict(data))
+    assert bounded.spec.spec_hash() == quad.spec.spec_hash()
+    env = RotorlabEnv(bounded, compiled=False, initial_state=hover, actions=["aileron", "pitch"],
+                      action_bounds={"pitch": (-0.04, 0.06)})
+    assert env.metadata["action_low"] == [-0.08, -0.04] and env.metadata["action_high"] == [0.08, 0.06]
+    U, _ = env.setup.inputs(np.array([[1.0, 0.0]]))
+    assert U[0, bounded.input_names.index("aileron")] == pytest.approx(0.08, abs=1e-15)
+    assert U[0, bounded.input_names.index("pitch")] == pytest.approx(0.01, abs=1e-15)
+    data["inputs"][1]["bounds"] = [0.1, -0.1]
+    with pytest.raises(SpecError, match=r"inputs\[1\]: bounds: need finite low < high"):
+        spec_from_dict(data)

@@ -26,8 +26,8 @@ class RotorlabEnv(gym.Env):
         The inputs the agent sets (default: every input except those driving prescribed joint motions,
         e.g. a blade-resolved rotor's speed); the others are held at the start point's values.
     action_bounds : mapping input -> (low, high), optional
-        Physical range [SI] of each action (default: the start value ± max(0.25 |u|, 0.1); vehicle
-        descriptions carry no actuator limits).
+        Physical range [SI] of each action (default: the input's ``bounds`` in the vehicle file, else
+        the start value ± max(0.25 |u|, 0.1)).
     normalize_actions : bool
         True (default): actions in [-1, 1], mapped linearly onto the ranges; False: actions in SI units.
     clip_actions : bool

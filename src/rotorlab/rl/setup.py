@@ -137,6 +137,7 @@ class EnvSetup:
         k = len(self.actions)
         lo, hi = np.empty(k), np.empty(k)
         given = dict(action_bounds or {})
+        spec_bounds = {i.name: i.bounds for i in self.model.spec.inputs}
         for name in given:
             if name not in self.actions:
                 raise SpecError(f"action_bounds: {name!r} is not an action (actions: {', '.join(self.actions)})")
@@ -149,6 +150,8 @@ class EnvSetup:
                     raise SpecError(f"action_bounds[{name!r}]: expected (low, high), got {given[name]!r}") from None
                 if not (math.isfinite(a) and math.isfinite(b) and a < b):
                     raise SpecError(f"action_bounds[{name!r}]: need finite low < high, got ({a!r}, {b!r})")
+            elif spec_bounds.get(name) is not None:        # the vehicle file's actuator range
+                a, b = spec_bounds[name]
             else:
                 half = max(DEFAULT_RELATIVE_RANGE * abs(u0), DEFAULT_ABSOLUTE_RANGE)
                 a, b = u0 - half, u0 + half

@@ -71,6 +71,19 @@ class InputSpec(BaseModel):
     default: float = Field(0.0, description="Value used when the run gives none [SI]")
     unit: str = ""
     description: str = ""
+    bounds: tuple[float, float] | None = Field(
+        None, description="Physical range [low, high] of the actuator [SI]: the default action space of the "
+                          "learning environments; not part of the equations (a change keeps the spec hash)")
+
+    @model_validator(mode="after")
+    def _bounds_ordered(self):
+        if self.bounds is not None:
+            lo, hi = self.bounds
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise ValueError(f"bounds: need finite low < high, got [{lo!r}, {hi!r}]")
+            if not lo <= self.default <= hi:
+                raise ValueError(f"bounds: the default {self.default!r} lies outside [{lo!r}, {hi!r}]")
+        return self
 
 
 class SimulationDefaults(BaseModel):
@@ -341,7 +354,10 @@ class VehicleSpec(BaseModel):
         # serialize_as_any: loads are declared as LoadSpecBase but carry the fields of their own type
         # display geometry is for pictures only: results and compiled code stay valid when it changes
         # the tree formulation ignores the stabilization: tree descriptions keep the hash they had before
-        exclude = {"geometry"} | ({"formulation", "stabilization"} if self.formulation == "tree" else set())
+        # input bounds are for controllers and learning environments, not the equations
+        exclude = {"geometry": True, "inputs": {"__all__": {"bounds"}}}
+        if self.formulation == "tree":
+            exclude |= {"formulation": True, "stabilization": True}
         text = json.dumps(self.model_dump(mode="json", by_alias=True, serialize_as_any=True, exclude=exclude),
                           sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:12]

@@ -31,7 +31,7 @@ from ..tables import TableResult
 from .linearization import LinearModel
 
 __all__ = ["BodeData", "bode", "default_frequencies", "chirp", "chirp_frequency", "SineSweep",
-           "sine_sweep"]
+           "sine_sweep", "StabilityMargins", "stability_margins"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,10 +76,16 @@ class BodeData(TableResult):
         """arg G(iω) [deg], unwrapped along ω from the principal value at the first frequency."""
         return np.degrees(np.unwrap(np.angle(self.response)))
 
-    def plot(self, *, hz: bool = False, out=None, title: str | None = None):
-        """Bode plot of this response (:func:`rotorlab.plots.bode.plot_bode`)."""
+    def plot(self, *, hz: bool = False, out=None, title: str | None = None, margins: bool = True):
+        """Bode plot of this response (:func:`rotorlab.plots.bode.plot_bode`), with the gain and phase
+        margins of :meth:`margins` marked (``margins=False``: without)."""
         from ..plots.bode import plot_bode
-        return plot_bode(self, hz=hz, out=out, title=title)
+        return plot_bode(self, hz=hz, out=out, title=title, margins=self.margins() if margins else None)
+
+    def margins(self) -> StabilityMargins:
+        """Gain and phase margins of this response taken as a loop transfer function
+        (:func:`stability_margins`, interpolated between the frequencies of the data)."""
+        return stability_margins(self)
 
     def __len__(self) -> int:
         return self.omega.size
@@ -90,6 +96,60 @@ class BodeData(TableResult):
         return pd.DataFrame({"omega [rad/s]": self.omega, "frequency [Hz]": self.frequency_hz,
                              "magnitude": self.magnitude, "magnitude [dB]": self.magnitude_db,
                              "phase [deg]": self.phase_deg})
+
+
+@dataclass(frozen=True)
+class StabilityMargins:
+    r"""Classical margins of a loop transfer function L(iω) under unity negative feedback.
+
+    Attributes
+    ----------
+    gain_margin : float
+        GM = 1/|L(iω_pc)| at the phase crossover (arg L = −180°) [factor]; inf when the phase never
+        crosses −180°.
+    phase_margin : float
+        PM = 180° + arg L(iω_gc) at the gain crossover (|L| = 1) [deg]; inf when |L| never crosses 1.
+    phase_crossover, gain_crossover : float
+        ω_pc and ω_gc [rad/s] (NaN when there is none).
+    """
+
+    gain_margin: float
+    phase_margin: float
+    phase_crossover: float
+    gain_crossover: float
+
+    @property
+    def gain_margin_db(self) -> float:
+        """20 log10 GM [dB]."""
+        return 20 * math.log10(self.gain_margin) if self.gain_margin > 0 else -math.inf
+
+    def __str__(self) -> str:
+        gm = f"{self.gain_margin_db:.3g} dB at {self.phase_crossover:.4g} rad/s" \
+            if math.isfinite(self.gain_margin) else "inf (no phase crossover)"
+        pm = f"{self.phase_margin:.3g} deg at {self.gain_crossover:.4g} rad/s" \
+            if math.isfinite(self.phase_margin) else "inf (no gain crossover)"
+        return f"gain margin {gm}, phase margin {pm}"
+
+
+def stability_margins(system) -> StabilityMargins:
+    """Gain and phase margins (python-control's ``stability_margins``) of a loop transfer function.
+
+    ``system`` is a python-control LTI system (exact: crossovers from the polynomial or state-space
+    data) or a :class:`BodeData` (its samples, interpolated by python-control as frequency response
+    data: accurate to the frequency grid). The margins are those of unity negative feedback around
+    ``system`` (for a bare vehicle's input-output pair: of a unit proportional loop closed on it).
+    """
+    import control
+    if isinstance(system, BodeData):
+        finite = np.isfinite(system.response) & (system.omega > 0)
+        if np.count_nonzero(finite) < 2:
+            raise SpecError("stability_margins: fewer than two finite, non-zero frequencies")
+        system = control.frd(system.response[finite], system.omega[finite])
+    import warnings
+    with warnings.catch_warnings():            # python-control warns on FRD interpolation and no crossing
+        warnings.simplefilter("ignore")
+        gm, pm, _sm, wpc, wgc, _wms = control.stability_margins(system)
+    return StabilityMargins(float(gm), float(pm), float(wpc), float(wgc))
 
 
 def default_frequencies(lin: LinearModel, n: int = 500) -> np.ndarray:

@@ -142,6 +142,12 @@ class ModeTable(TableResult):
             rows.append((str(k), ev, wn, f_hz, zeta, th, m.dominant_text()))
         return rows
 
+    def plot(self, *, out=None, title: str | None = None, zoom: bool | float = True):
+        """The eigenvalues on the s-plane with damping-ratio lines and natural-frequency circles
+        (:func:`rotorlab.plots.eigenvalue_map.plot_eigenvalue_map`)."""
+        from ..plots.eigenvalue_map import plot_eigenvalue_map
+        return plot_eigenvalue_map(self, out=out, title=title, zoom=zoom)
+
     def _repr_html_(self) -> str:
         from ..plots.html import table_html
         headers = (*self.columns[:-1], f"dominant states ({self.measure})")

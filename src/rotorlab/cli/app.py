@@ -28,6 +28,7 @@ from .joint_study import joint_study
 from .linear import bode_cmd, controllability_cmd, derivatives_cmd, linearize_cmd, modes_cmd
 from .plot import plot
 from .presets import presets
+from .report import report
 from .rotor_performance import rotor_performance
 from .simulate import simulate
 from .sweep import sweep
@@ -87,6 +88,7 @@ app.command("fly")(fly)
 app.command("identify")(identify)
 app.command("animate")(animate)
 app.command("campbell")(campbell)
+app.command("report")(report)
 
 _GLOBAL = {"--debug": "debug", "--quiet": "quiet", "-q": "quiet"}
 

@@ -290,7 +290,7 @@ def bode_cmd(
         with atomic_open(csv, newline="") as fh:
             df.to_csv(fh, index=False)
     if out is not None:
-        plot_bode(data, out=out, title=f"{model.name}: {output} / {input_}")
+        plot_bode(data, out=out, title=f"{model.name}: {output} / {input_}", margins=data.margins())
     if as_json:
         typer.echo(json.dumps({"model": model.name, "at": how, "input": input_, "output": output,
                                "frequency_hz": (data.omega / (2 * math.pi)).tolist(), "omega": data.omega.tolist(),

@@ -49,12 +49,23 @@ def style():
         yield
 
 
-def figure(figsize=(7.0, 4.5), **subplots):
+#: margins of every figure [inches]: left, right, bottom, top (room for labels, tick labels, a title)
+MARGINS = (0.85, 0.25, 0.6, 0.65)
+
+
+def figure(figsize=(7.0, 4.5), *, margins=MARGINS, hspace: float = 0.4, wspace: float = 0.3, **subplots):
     """A ``matplotlib.figure.Figure`` (no pyplot state, safe without a display) in the rotorlab style,
-    with ``subplots(**subplots)`` made when given (returns ``(fig, axes)``), else just the figure."""
+    with ``subplots(**subplots)`` made when given (returns ``(fig, axes)``), else just the figure.
+
+    Margins are fixed in inches (``margins``: left, right, bottom, top) rather than found by a layout
+    engine, which would draw every figure twice or more (half the time of a report)."""
     from matplotlib.figure import Figure
+    w, h = figsize
+    left, right, bottom, top = margins
     with style():
-        fig = Figure(figsize=figsize, layout="constrained")
+        fig = Figure(figsize=figsize)
+        fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                            hspace=hspace, wspace=wspace)
         if subplots:
             return fig, fig.subplots(**subplots)
     return fig

@@ -33,7 +33,8 @@ def plot_trim_sweep(sweep, *, out=None, title: str | None = None, degrees: bool 
         panels.append(list(sweep.power))
     columns = 2 if len(panels) > 2 else 1
     rows = -(-len(panels) // columns)
-    fig, axes = figure((10.0 if columns == 2 else 6.5, 1.0 + 2.3 * rows), nrows=rows, ncols=columns,
+    fig, axes = figure((10.0 if columns == 2 else 6.5, 1.2 + 2.3 * rows), margins=(0.85, 0.25, 0.6, 0.95), hspace=0.5,
+                       nrows=rows, ncols=columns,
                        squeeze=False, sharex=True)
     V = sweep.airspeed
     with style():

@@ -58,6 +58,10 @@ def plot_bode(data, *, hz: bool = False, out=None, title: str | None = None, mar
         ax_m.set_ylabel(label("magnitude", unit))
         ax_p.set_ylabel(label("phase", "deg"))
         ax_p.set_xlabel(label("frequency f", "Hz") if hz else label("ω", "rad/s"))
+        from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+        ax_p.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))   # 0.1, 1, 10: no mathtext
+        ax_p.xaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))     # 2 and 5 of each decade: a third of the
+        ax_p.xaxis.set_minor_formatter(NullFormatter())                # tick artists of the default 2..9
         if margins is not None:
             draw_margins(ax_m, ax_p, first, margins, hz=hz)
         if len(items) > 1:

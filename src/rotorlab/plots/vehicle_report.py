@@ -65,7 +65,8 @@ def _table(headers, rows, table_id: str = "", numeric=()) -> str:
 
 
 def _g(value) -> str:
-    return f"{value:.6g}" if isinstance(value, (int, float, np.floating)) else str(value)
+    """6 significant digits; −0 shown as 0."""
+    return f"{value + 0.0:.6g}" if isinstance(value, (int, float, np.floating)) else str(value)
 
 
 def _value(x, params: dict) -> str:
@@ -79,6 +80,7 @@ def _description_tables(report) -> str:
     model, spec = report.model, report.model.spec
     params = dict(zip(model.parameter_names, report.p.tolist()))
     q = model.state_names[:model.nq]
+    v = model.state_names[model.nq:model.nq + model.nv]
     parent_joint = {j.child: j.name for j in spec.joints}
     bodies = []
     for b in spec.bodies:
@@ -89,7 +91,7 @@ def _description_tables(report) -> str:
     joints = []
     for j in spec.joints:
         coords = [n for n in q if n.startswith(f"{j.name}.")]
-        joints.append((j.name, j.type, j.parent, j.child, len(coords) if j.type != "prescribed" else 0,
+        joints.append((j.name, j.type, j.parent, j.child, sum(n.startswith(f"{j.name}.") for n in v),
                        ", ".join(coords)))
     units = dict(zip(model.state_names, model.state_units))
     dof = [(n, units.get(n, "")) for n in q]
@@ -102,15 +104,15 @@ def _description_tables(report) -> str:
         "<h2 id='bodies'>Bodies</h2>"
         + _table(("body", "mass [kg]", "Ixx, Iyy, Izz [kg m²]", "joint to parent"), bodies, "bodies")
         + "<h2 id='joints'>Joints and degrees of freedom</h2>"
-        + f"<p>{model.degrees_of_freedom} degrees of freedom; nx = {model.nx} states "
+        + f"<p>{model.degrees_of_freedom} degrees of freedom (generalized velocities); nx = {model.nx} states "
           f"(nq = {model.nq} coordinates, nv = {model.nv} velocities, nz = {model.nz} auxiliary).</p>"
         + _table(("joint", "type", "parent", "child", "DOF", "coordinates"), joints, "joints")
         + _table(("coordinate", "unit"), dof, "coordinates")
         + "<h2 id='parameters'>Parameters</h2>"
         + "<p>Values used in this report; <i>origin</i>: where the value comes from in this run; <i>documented "
           "source</i>: the preset's table in docs/presets.md.</p>"
-        + _table(("parameter", "value", "unit", "description", "origin", "documented source"), prow, "parameter-table",
-                 numeric=(1,))
+        + (_table(("parameter", "value", "unit", "description", "origin", "documented source"), prow,
+                  "parameter-table", numeric=(1,)) if prow else "<p>The description declares no parameters.</p>")
         + "<h2 id='inputs'>Inputs</h2>"
         + _table(("input", "unit", "at the operating point", "default", "description"), inputs, "inputs", numeric=(2, 3))
         + "<h2 id='loads'>Loads</h2>"
@@ -199,17 +201,20 @@ def _simulation(report) -> str:
     status = "ok" if sim.success else f"stopped: {sim.message}"
     parts = [f"<h2 id='simulation'>Simulation</h2><p>{escape(report.simulation_description)}; "
              f"{len(sim)} samples; {escape(status)}.</p>"]
-    channels = [c for c in default_channels(sim) if sim.units.get(c)]
+    try:
+        joint = free_joint_of(sim)
+    except KeyError:
+        joint = None
+    in_record = {f"{joint}.{a}" for a in ("wx", "wy", "wz", "roll", "pitch", "yaw")} if joint else set()
+    channels = [c for c in default_channels(sim) if sim.units.get(c) and c not in in_record][:6]
     if "nees" in sim or sim.groups.get("reference"):
         from .closed_loop import plot_closed_loop
         parts.append(figure_svg(plot_closed_loop(sim), "Closed-loop flight: truth, estimate and reference."))
     elif channels:
         parts.append(figure_svg(plot_result(sim, channels), "Time histories of the simulation."))
-    try:
-        free_joint_of(sim)
-        parts.append(figure_svg(plot_flight_record(sim), "Flight record: body rates and attitude of the free joint."))
-    except KeyError:
-        pass
+    if joint:
+        parts.append(figure_svg(plot_flight_record(sim, joint=joint), "Flight record: body rates and attitude of the "
+                                                                       "free joint."))
     parts.append("<h3>Animation</h3>" + _animation(report))
     return "".join(parts)
 

@@ -223,7 +223,7 @@ def _check_scenario_vehicle(scenario_spec, model, path) -> None:
 
 # ------------------------------------------------------------------------------------ builder
 def build_report(vehicle, *, at=None, scenario=None, duration: float | None = None, compiled: bool | None = None,
-                 progress: Callable[[str], None] | None = None) -> VehicleReport:
+                 pairs: int = _MAX_PAIRS, progress: Callable[[str], None] | None = None) -> VehicleReport:
     """Compute a vehicle report.
 
     Parameters
@@ -240,6 +240,8 @@ def build_report(vehicle, *, at=None, scenario=None, duration: float | None = No
         Simulated time [s] (default 2 s, or the scenario's).
     compiled : bool, optional
         As in ``simulate`` (None: gcc-compiled when available; False: the CasADi VM).
+    pairs : int
+        At most this many input-output pairs get a Bode plot (:func:`main_pairs`).
     progress : callable, optional
         Called with each step's name (:data:`REPORT_STEPS`) as it starts.
 
@@ -318,7 +320,7 @@ def build_report(vehicle, *, at=None, scenario=None, duration: float | None = No
     step("frequency responses")
     omega = report_frequencies(lin)
     responses = []
-    for u_name, y_name in main_pairs(model, lin):
+    for u_name, y_name in main_pairs(model, lin, max(0, int(pairs))):
         bd = bode(lin, u_name, y_name, omega)
         try:
             margins = stability_margins(bd)

@@ -25,10 +25,10 @@ def plot_eigenvalue_locus(locus, ax=None, *, out=None, cmap: str = "viridis", ti
     lam = locus.eigenvalues
     with style():
         radius = 1.1 * float(np.max(np.abs(lam), initial=0.0)) or 1.0
+        for j in range(lam.shape[1]):                   # the branches are the axes' first lines
+            ax.plot(lam[:, j].real, lam[:, j].imag, color="0.6", lw=0.8, zorder=1)
         if grid:
             draw_s_plane_grid(ax, radius, damping=damping)
-        for j in range(lam.shape[1]):
-            ax.plot(lam[:, j].real, lam[:, j].imag, color="0.6", lw=0.8, zorder=1)
         sc = ax.scatter(lam.real.reshape(-1), lam.imag.reshape(-1), c=np.repeat(locus.values, lam.shape[1]),
                         cmap=cmap, s=12, zorder=2)
         ax.plot(lam[0].real, lam[0].imag, "o", mfc="none", mec="k", ms=7, zorder=3,

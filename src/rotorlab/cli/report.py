@@ -20,6 +20,7 @@ def report(
     out: Path = typer.Option(Path("report.html"), "--out", help="The HTML page (.html)"),
     duration: float | None = typer.Option(None, "--duration", help="Simulated time [s] > 0 (default 2 s, or the "
                                           "scenario's)"),
+    pairs: int = typer.Option(4, "--pairs", min=0, help="Bode plots of at most this many input-output pairs"),
     no_compile: bool = typer.Option(False, "--no-compile", help="Simulate with the CasADi VM instead of "
                                     "gcc-compiled code"),
 ) -> None:
@@ -44,7 +45,7 @@ def report(
             done = steps.index(name)
             bar.update(task, completed=done, description=name)
         result = build_report(vehicle, at=at, scenario=scenario, duration=duration,
-                              compiled=False if no_compile else None, progress=advance)
+                              compiled=False if no_compile else None, pairs=pairs, progress=advance)
         advance("page")
         path = result.write_html(out)
         bar.update(task, completed=len(steps))

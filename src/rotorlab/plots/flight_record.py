@@ -54,8 +54,8 @@ def plot_flight_record(results, *, joint: str | None = None, labels: Sequence[st
     -------
     matplotlib.figure.Figure
     """
-    from .figure_file import pyplot, save_figure
-    plt = pyplot(out is not None)
+    from .figure_file import save_figure
+    from .style import figure, label, style
 
     if isinstance(results, Mapping):
         labels = list(results) if labels is None else list(labels)
@@ -72,26 +72,25 @@ def plot_flight_record(results, *, joint: str | None = None, labels: Sequence[st
         raise ValueError(f"{len(labels)} labels for {len(runs)} results")
     joint = joint or free_joint_of(runs[0])
     scale = 180.0 / np.pi if degrees else 1.0
-    fig, (ax_rate, ax_att) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
-    for k, (res, label) in enumerate(zip(runs, labels)):
-        style = _STYLES[k % len(_STYLES)]
-        suffix = f" ({label})" if len(runs) > 1 else ""
-        for colour, (rate, angle, rname, aname) in zip(_COLOURS, _AXES):
-            ax_rate.plot(res.time, scale * np.asarray(res[f"{joint}.{rate}"]), style, color=colour, lw=1.2,
-                         label=f"{rname}{suffix}")
-            values = np.asarray(res[f"{joint}.{angle}"], dtype=float)
-            if angle == "yaw":
-                values = np.unwrap(values)
-            ax_att.plot(res.time, scale * values, style, color=colour, lw=1.2, label=f"{aname}{suffix}")
-    unit_rate, unit_angle = ("deg/s", "deg") if degrees else ("rad/s", "rad")
-    ax_rate.set_ylabel(f"angular rate [{unit_rate}]")
-    ax_att.set_ylabel(f"attitude [{unit_angle}]")
-    ax_att.set_xlabel("time [s]")
-    for ax in (ax_rate, ax_att):
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, ncol=3 if len(runs) == 1 else 2, loc="best")
-    failed = [lab for res, lab in zip(runs, labels) if not res.success]
-    status = f"  (stopped early: {', '.join(failed)})" if failed else ""
-    fig.suptitle((title or f"{runs[0].metadata.get('model', '')}: flight record ({joint})") + status, fontsize=10)
-    fig.tight_layout()
+    fig, (ax_rate, ax_att) = figure((8.0, 6.0), nrows=2, ncols=1, sharex=True)
+    with style():
+        for k, (res, name) in enumerate(zip(runs, labels)):
+            line = _STYLES[k % len(_STYLES)]
+            suffix = f" ({name})" if len(runs) > 1 else ""
+            for colour, (rate, angle, rname, aname) in zip(_COLOURS, _AXES):
+                ax_rate.plot(res.time, scale * np.asarray(res[f"{joint}.{rate}"]), line, color=colour, lw=1.2,
+                             label=f"{rname}{suffix}")
+                values = np.asarray(res[f"{joint}.{angle}"], dtype=float)
+                if angle == "yaw":
+                    values = np.unwrap(values)
+                ax_att.plot(res.time, scale * values, line, color=colour, lw=1.2, label=f"{aname}{suffix}")
+        unit_rate, unit_angle = ("deg/s", "deg") if degrees else ("rad/s", "rad")
+        ax_rate.set_ylabel(label("angular rate", unit_rate))
+        ax_att.set_ylabel(label("attitude", unit_angle))
+        ax_att.set_xlabel(label("time", "s"))
+        for ax in (ax_rate, ax_att):
+            ax.legend(ncol=3 if len(runs) == 1 else 2, loc="best")
+        failed = [lab for res, lab in zip(runs, labels) if not res.success]
+        status = f"  (stopped early: {', '.join(failed)})" if failed else ""
+        fig.suptitle((title or f"{runs[0].metadata.get('model', '')}: flight record ({joint})") + status)
     return save_figure(fig, out)

@@ -129,7 +129,8 @@ def _operating_point(report) -> str:
              f"(SI rates; positions, heading and prescribed coordinates may move in steady flight).</p>")
     trim = ""
     if report.trim is not None:
-        trim = (f"<p>Trim: {escape(report.trim.message)} (residual {report.trim.residual_norm:.3g}, "
+        trim = (f"<p>Trim{'' if report.trim.success else ' <span class=bad>FAILED</span>'}: "
+                f"{escape(report.trim.message)} (residual {report.trim.residual_norm:.3g}, "
                 f"{report.trim.iterations} iterations).</p>"
                 + _table(("unknown", "value"), [(n, _g(v)) for n, v in report.trim.values.items()], "trim-unknowns",
                          numeric=(1,)))
@@ -142,6 +143,8 @@ def _operating_point(report) -> str:
 
 
 def _modes(report) -> str:
+    if report.modes is None:
+        return f"<h2 id='modes'>Modes</h2><p class='bad'>{escape(report.linear_problem)}.</p>"
     table = report.modes
     rows = table.formatted_rows()
     return ("<h2 id='modes'>Modes</h2>"
@@ -154,6 +157,8 @@ def _modes(report) -> str:
 
 
 def _controllability(report) -> str:
+    if report.controllability is None:
+        return f"<h2 id='controllability'>Controllability</h2><p class='bad'>{escape(report.linear_problem)}.</p>"
     c = report.controllability
     hidden = [(f"{m.eigenvalue:.4g}", ", ".join(f"{n} ({100 * w:.0f}%)" for n, w in m.states))
               for m in c.uncontrollable_modes]
@@ -166,7 +171,8 @@ def _controllability(report) -> str:
 
 def _bode(report) -> str:
     if not report.bode:
-        return "<h2 id='bode'>Frequency responses</h2><p>No input moves the model's velocities.</p>"
+        why = report.linear_problem or "no input moves the model's velocities"
+        return f"<h2 id='bode'>Frequency responses</h2><p>None: {escape(why)}.</p>"
     from .bode import plot_bode
     parts = ["<h2 id='bode'>Frequency responses</h2><p>Main input-output pairs (each input with the velocity "
              "it accelerates most directly). Margins: of a unit proportional loop closed on the pair "

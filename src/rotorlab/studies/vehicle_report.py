@@ -52,7 +52,8 @@ class VehicleReport:
         max |ẋ_i| over the states that a trim balances (all but free-joint positions and heading and
         prescribed coordinates) [SI].
     lin, modes, controllability
-        LinearModel, ModeTable and ControllabilityResult at the point.
+        LinearModel, ModeTable and ControllabilityResult at the point (modes and controllability None,
+        with the reason in ``linear_problem``, where the Jacobians are not finite).
     bode : list of (BodeData, StabilityMargins)
         The main input-output pairs (:func:`main_pairs`).
     simulation : Result
@@ -84,6 +85,7 @@ class VehicleReport:
     parameters: list
     timings: dict = field(default_factory=dict)
     scenario: str | None = None
+    linear_problem: str = ""
 
     def to_dataframe(self):
         """The parameter table: name, value, unit, description, origin, documented source."""
@@ -102,6 +104,8 @@ class VehicleReport:
 
     def plot(self, *, out=None):
         """The eigenvalue map of the point (:meth:`ModeTable.plot`)."""
+        if self.modes is None:
+            raise SpecError(f"{self.model.name}: {self.linear_problem}")
         return self.modes.plot(out=out, title=f"{self.model.name} at {self.how}")
 
     def write_html(self, out) -> Path:
@@ -151,7 +155,8 @@ def _balanced_states(model) -> tuple[str, ...]:
     quats = {model.state_names[k] for sl in model.quaternion_slices for k in range(sl.start, sl.stop)}
     prescribed = set()
     for j in model.spec.joints:
-        if j.type == "prescribed":
+        if j.type == "prescribed" or any(getattr(m, "signal", None) is not None for m in j.motions()):
+            # a driven coordinate (a rotor azimuth) moves at its input's rate
             prescribed.update(n for n in model.state_names if n.startswith(f"{j.name}."))
     return tuple(n for n in model.state_names if n not in moving | quats | prescribed)
 
@@ -294,9 +299,11 @@ def build_report(vehicle, *, at=None, scenario=None, duration: float | None = No
     elif model.free_joints:
         from ..analysis.trim_solver import TrimTarget, trim
         x_guess = model.make_state(model.spec.simulation.initial_state)
-        trim_result = trim(model, TrimTarget(), x_guess=x_guess, strict=True)
+        trim_result = trim(model, TrimTarget(), x_guess=x_guess, strict=False)
         x0, u0, p = trim_result.x, trim_result.u, model.default_parameters()
-        how = "hover trim"
+        # a trim that does not converge (e.g. a blade-resolved rotor, periodic rather than steady) is
+        # reported as such, and the rest of the page is computed at its least-squares point
+        how = "hover trim" if trim_result.success else "hover trim (not converged)"
     else:
         x0, u0, p = model.make_state(model.spec.simulation.initial_state), model.default_input(), \
             model.default_parameters()
@@ -310,23 +317,29 @@ def build_report(vehicle, *, at=None, scenario=None, duration: float | None = No
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RotorlabWarning)
         lin = linearize(model, x0, u0, p=p, allow_non_equilibrium=True)
-    table = modes(lin, measure="participation")
+    linear_problem = ""
+    if not (np.all(np.isfinite(lin.A)) and np.all(np.isfinite(lin.B))):
+        bad = sorted({lin.state_names[i] for i in np.argwhere(~np.isfinite(np.hstack([lin.A, lin.B])))[:, 0]})
+        linear_problem = (f"the Jacobians are not finite at this point (rows {', '.join(bad[:6])}"
+                          f"{' ...' if len(bad) > 6 else ''}): no modes, controllability or frequency responses")
+    table = None if linear_problem else modes(lin, measure="participation")
     done("linear model and modes")
 
     step("controllability")
-    ctrb = controllability(lin)
+    ctrb = None if linear_problem else controllability(lin)
     done("controllability")
 
     step("frequency responses")
-    omega = report_frequencies(lin)
     responses = []
-    for u_name, y_name in main_pairs(model, lin, max(0, int(pairs))):
-        bd = bode(lin, u_name, y_name, omega)
-        try:
-            margins = stability_margins(bd)
-        except SpecError:
-            margins = None
-        responses.append((bd, margins))
+    if not linear_problem:
+        omega = report_frequencies(lin)
+        for u_name, y_name in main_pairs(model, lin, max(0, int(pairs))):
+            bd = bode(lin, u_name, y_name, omega)
+            try:
+                margins = stability_margins(bd)
+            except SpecError:
+                margins = None
+            responses.append((bd, margins))
     done("frequency responses")
 
     step("simulation")
@@ -357,6 +370,7 @@ def build_report(vehicle, *, at=None, scenario=None, duration: float | None = No
     return VehicleReport(model=model, source=source, how=how, x0=np.asarray(x0, float), u0=np.asarray(u0, float),
                          p=np.asarray(p, float), trim=trim_result, xdot=xdot, equilibrium_residual=residual,
                          balanced_states=balanced, lin=lin, modes=table, controllability=ctrb, bode=responses,
+                         linear_problem=linear_problem,
                          simulation=sim, simulation_description=sim_text,
                          parameters=_parameter_rows(model, p, source, str(at) if at is not None else None, is_preset),
                          timings=timings, scenario=None if scenario is None else str(scenario))

@@ -223,15 +223,20 @@ def test_report_bad_input_is_one_line_exit_2_and_leaves_no_file(tmp_path, capsys
 
 
 # ------------------------------------------------------------------------------------ trim sweep
-def test_trim_against_airspeed_is_level_flight_with_a_power_bucket_and_labelled_axes():
+@pytest.fixture(scope="module")
+def quadrotor_disc():
+    import rotorlab
+    return rotorlab.load("intermeshing-quadrotor-disc")
+
+
+def test_trim_against_airspeed_is_level_flight_with_a_power_bucket_and_labelled_axes(quadrotor_disc):
     """intermeshing-quadrotor-disc at 0, 10 and 20 m/s: ẋ re-evaluated at each trim is steady level
     flight (ẋ_north = V, the other position, attitude and velocity rates 0); the nose pitches down
     further as speed grows (the rotor thrust tilts forward to balance the drag); the total rotor power
     at 10 m/s is below hover (translational lift: the induced velocity, and so the induced power,
     falls with speed, Glauert's momentum theory) — the bucket of the power curve."""
-    import rotorlab
     from rotorlab.analysis.trim_sweep import trim_sweep
-    m = rotorlab.load("intermeshing-quadrotor-disc")
+    m = quadrotor_disc
     speeds = [0.0, 10.0, 20.0]
     sweep = trim_sweep(m, speeds)
     assert sweep.success.all()
@@ -247,3 +252,16 @@ def test_trim_against_airspeed_is_level_flight_with_a_power_bucket_and_labelled_
     fig = sweep.plot()
     assert all(UNIT.search(t) for t in axis_labels(fig))
     assert "airspeed [m/s]" in axis_labels(fig) and "power [kW]" in axis_labels(fig)
+
+
+def test_trim_sweep_command_writes_its_table_and_refuses_a_plot_without_a_sweep(quadrotor_disc, tmp_path, capsys):
+    import pandas as pd
+    table = tmp_path / "sweep.csv"
+    assert run(["trim", "intermeshing-quadrotor-disc", "--sweep-airspeed", "0,10", "--csv", str(table), "-q"]) == 0
+    df = pd.read_csv(table)
+    assert list(df["airspeed [m/s]"]) == [0.0, 10.0] and df["success"].all()
+    assert df["base.pitch [rad]"][1] < 0.0                       # nose down against the drag
+    power = df[[c for c in df.columns if c.endswith(".power [W]")]].sum(axis=1)
+    assert power[1] < power[0]
+    code, err = _cli(["trim", "intermeshing-quadrotor-disc", "--plot", str(tmp_path / "p.png")], capsys)
+    assert code == 2 and "--sweep-airspeed" in err and not (tmp_path / "p.png").exists()

@@ -46,7 +46,7 @@ def plot_bode(data, *, hz: bool = False, out=None, title: str | None = None, mar
     mark (:func:`draw_margins`; ``BodeData.plot()`` passes its own). Returns the figure (a
     ``matplotlib.figure.Figure``, no pyplot state); saves it to ``out`` (PNG, PDF, SVG) when given."""
     items = [data] if hasattr(data, "omega") else list(data)
-    fig, (ax_m, ax_p) = figure((7.0, 5.6), nrows=2, ncols=1, sharex=True)
+    fig, (ax_m, ax_p) = figure((7.0, 5.6), hspace=0.12, nrows=2, ncols=1, sharex=True)
     with style():
         for bd in items:
             x = bd.frequency_hz if hz else bd.omega

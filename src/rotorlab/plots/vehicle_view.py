@@ -27,9 +27,10 @@ def plot_vehicle(scene: dict, frame: int = 0, *, out=None, title: str | None = N
                  azim: float = -60.0):
     """The bodies of ``scene`` at ``frame`` as shaded polygons, centred on the first body, equal axes [m]."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-    fig = figure((6.0, 5.0))
+    fig = figure((7.0, 6.0), margins=(0.1, 0.1, 0.1, 0.4))
     with style():
         ax = fig.add_subplot(projection="3d")
+        ax.set_position((0.0, 0.0, 1.0, 0.93))
         polys, colours = [], []
         for mesh in scene["meshes"]:
             b = mesh["body"]
@@ -47,7 +48,7 @@ def plot_vehicle(scene: dict, frame: int = 0, *, out=None, title: str | None = N
         ax.set_xlim(mid[0] - half, mid[0] + half)
         ax.set_ylim(mid[1] - half, mid[1] + half)
         ax.set_zlim(mid[2] - half, mid[2] + half)
-        ax.set_box_aspect((1, 1, 1))
+        ax.set_box_aspect((1, 1, 1), zoom=1.15)
         ax.view_init(elev=elev, azim=azim)
         ax.set_xlabel(label("x north", "m"))
         ax.set_ylabel(label("−y west", "m"))

@@ -345,8 +345,9 @@ def build_report(vehicle, *, at=None, scenario=None, duration: float | None = No
     step("simulation")
     if scenario_spec is not None:
         from ..control.scenario import run_scenario
-        sim = run_scenario(scenario_spec, source if not isinstance(vehicle, Model) else None,
-                           duration=duration, compiled=compiled)
+        # the scenario flies the vehicle by name (it builds its own models): the preset or file given
+        named = source if is_preset or not isinstance(vehicle, Model) else None
+        sim = run_scenario(scenario_spec, named, duration=duration, compiled=compiled)
         sim_text = f"closed-loop flight of scenario {scenario} ({sim.time[-1]:.3g} s)"
     else:
         T = 2.0 if duration is None else float(duration)

@@ -11,7 +11,8 @@ Timed per preset (best of ``--repeat``, default 1 as the report is long): the mo
 ``build_report`` (hover trim, linearization, modes, controllability, Bode of the main pairs, the
 short simulation with gcc-compiled code unless ``--no-compile``) and ``write_html`` (figures as SVG,
 the animation, the atomic write). The second and later repetitions reuse the in-process model graph.
-Prints one table and exits 0 whatever the figures (a measurement, not a test; no targets are set
+Importing python-control and matplotlib (once per process, part of a ``rotorlab report`` run) is
+timed on its own line, before the presets. Prints one table and exits 0 whatever the figures (a measurement, not a test; no targets are set
 by the issue).
 """
 
@@ -39,6 +40,10 @@ def main() -> int:
         ("flapping-rotor-demo", "intermeshing-quadrotor")
     duration = 0.5 if args.quick else 2.0
     table = Table()
+    t0 = time.perf_counter()
+    import control  # noqa: F401  (the margins' library: imported once per process, timed on its own)
+    import matplotlib.figure  # noqa: F401
+    table.add("import python-control and matplotlib [s] (once per run)", f"{time.perf_counter() - t0:.2f}")
     with tempfile.TemporaryDirectory() as tmp:
         for name in presets:
             table.section(f"{name}, {duration:g} s simulation")

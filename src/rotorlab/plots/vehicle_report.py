@@ -137,7 +137,7 @@ def _operating_point(report) -> str:
     rows = [(n, _g(float(report.x0[k])), units.get(n, ""), _g(float(report.xdot[k])))
             for k, n in enumerate(model.state_names)]
     data = json.dumps(report.operating_point_dict()).replace("</", "<\\/")
-    return (f"<h2 id='trim'>Operating point: {escape(report.how)}</h2>{trim}{check}"
+    return (f"<h2 id='trim'>Operating point: {escape(report.how.removeprefix('operating point '))}</h2>{trim}{check}"
             + _table(("state", "value", "unit", "ẋ"), rows, "states", numeric=(1, 3))
             + f"<script type='application/json' id='operating-point'>{data}</script>")
 

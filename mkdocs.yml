@@ -102,6 +102,7 @@ nav:
       - Identification: identification.md
       - Sweeps: sweeps.md
       - Animation: animation.md
+      - Reports and plots: report.md
       - Performance: performance.md
       - Reinforcement learning: rl.md
   - Reference:

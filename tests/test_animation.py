@@ -141,6 +141,24 @@ def test_gif_frames_change_over_time(spin_file, tmp_path):
     assert ImageChops.difference(first, last).getbbox() is not None
 
 
+def test_mp4_frames_change_over_time_at_the_playback_rate(spin_file, tmp_path):
+    """MP4 through the ffmpeg of imageio-ffmpeg, read back frame by frame with the same package:
+    1 s of result at --speed 0.5 and 4 fps is 2 s of playback, 9 frames (t = 0, 0.125, ..., 1)."""
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg", reason="MP4 needs rotorlab[video] (imageio-ffmpeg)")
+    out = tmp_path / "spin.mp4"
+    run = CliRunner().invoke(app, ["animate", str(spin_file), "--out", str(out), "--fps", "4", "--speed", "0.5",
+                                   "--camera", "fixed"])
+    assert run.exit_code == 0, run.output
+    reader = imageio_ffmpeg.read_frames(str(out))
+    meta = next(reader)
+    frames = [np.frombuffer(f, np.uint8).reshape(meta["size"][1], meta["size"][0], 3).astype(int) for f in reader]
+    assert len(frames) == 9 and meta["fps"] == pytest.approx(4.0)
+    below_title = [f[meta["size"][1] // 8:] for f in frames]          # the title's clock changes anyway
+    changed = [(np.abs(b - a).sum(axis=2) > 40).mean() for a, b in zip(below_title, below_title[1:])]
+    assert min(changed) > 1e-3, changed          # the body turns by Ω Δt = 0.25 rad between frames
+    assert [p.name for p in tmp_path.iterdir()] == ["spin.mp4"]       # no temporary file left
+
+
 @pytest.mark.parametrize("case", ["other-model", "corrupt", "missing", "suffix", "camera", "fps"])
 def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, capsys):
     src = spin_file
@@ -155,7 +173,7 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
     elif case == "missing":
         src = tmp_path / "nothing.nc"
     elif case == "suffix":
-        out = tmp_path / "movie.mp4"
+        out = tmp_path / "movie.avi"
     elif case == "camera":
         args = ["--camera", "orbit"]
     else:
@@ -166,7 +184,7 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
     text = " ".join(output.split())           # the console wraps one message at its width
     assert text.startswith("error:") and text.count("error:") == 1 and "Traceback" not in text, output
     expected = {"other-model": "spherical-double-pendulum", "corrupt": "bad.nc", "missing": "nothing.nc",
-                "suffix": ".mp4", "camera": "orbit", "fps": "--fps"}[case]
+                "suffix": ".avi", "camera": "orbit", "fps": "--fps"}[case]
     assert expected in text
     if case == "suffix":
         assert not out.exists()

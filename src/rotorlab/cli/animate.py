@@ -1,4 +1,4 @@
-"""``rotorlab animate RESULT``: a 3-D animation (HTML page or GIF) of a saved result."""
+"""``rotorlab animate RESULT``: a 3-D animation (HTML page, GIF or MP4) of a saved result."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from .common import check_finite, console, handle_errors
 @handle_errors
 def animate(
     result_file: Path = typer.Argument(..., help="Result file (.nc or .csv) written by 'rotorlab simulate'"),
-    out: Path = typer.Option(..., "--out", help="Animation file: .html (self-contained, interactive) or .gif"),
+    out: Path = typer.Option(..., "--out", help="Animation file: .html (self-contained, interactive), .gif or .mp4 (needs rotorlab[video])"),
     vehicle: str | None = typer.Option(None, "--vehicle",
                                        help="Preset or vehicle file that wrote the result (default: the result's model)"),
     speed: float = typer.Option(1.0, "--speed", help="Playback speed, multiple of real time (> 0)"),

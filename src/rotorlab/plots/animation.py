@@ -1,5 +1,6 @@
 """3-D animations of a result: a self-contained HTML page (canvas-2D renderer in embedded JavaScript,
-no network) or a GIF (matplotlib's Pillow writer).
+no network), a GIF (matplotlib's Pillow writer) or an MP4 (matplotlib's ffmpeg writer, with the
+ffmpeg of the ``imageio-ffmpeg`` wheel).
 
 Data: the shapes of ``rotorlab.analysis.display_geometry`` in body axes, moved by the body poses of
 ``rotorlab.analysis.poses`` (world NED frame). Drawn with "up" = −z_NED: display axes (x, −y, −z).
@@ -8,6 +9,7 @@ Data: the shapes of ``rotorlab.analysis.display_geometry`` in body axes, moved b
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -16,9 +18,10 @@ from ..analysis.display_geometry import Shape
 from ..analysis.poses import BodyPoses
 from ..errors import SpecError
 
-__all__ = ["scene_data", "write_html", "write_gif", "write_animation", "animate_result", "SUFFIXES"]
+__all__ = ["scene_data", "write_html", "write_gif", "write_mp4", "write_animation", "ffmpeg_executable", "animate_result",
+           "SUFFIXES"]
 
-SUFFIXES = (".html", ".gif")
+SUFFIXES = (".html", ".gif", ".mp4")
 _COLORS = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d"]
 _DISC_SEGMENTS = 32
 
@@ -111,8 +114,30 @@ def _world_faces(scene: dict, frame: int) -> list[tuple[np.ndarray, str, float]]
     return out
 
 
-def write_gif(scene: dict, out: str | Path, dpi: int = 80) -> Path:
-    """An animated GIF of the scene (matplotlib 3-D axes, Pillow writer)."""
+def ffmpeg_executable() -> str:
+    """The ffmpeg binary: the one the ``imageio-ffmpeg`` wheel ships (``pip install 'rotorlab[video]'``),
+    else an ``ffmpeg`` on PATH."""
+    try:
+        import imageio_ffmpeg
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except (ImportError, RuntimeError):
+        pass
+    found = shutil.which("ffmpeg")
+    if found is None:
+        raise SpecError("MP4 output needs ffmpeg: pip install 'rotorlab[video]' (imageio-ffmpeg ships one) "
+                        "or put ffmpeg on PATH")
+    return found
+
+
+def playback_fps(scene: dict) -> float:
+    """Frames per second of a GIF/MP4: the scene's ``fps``, or fewer when the result has fewer samples
+    than frames, so that one second of playback is always ``speed`` seconds of the result."""
+    steps = np.diff(scene["time"])
+    return scene["fps"] if steps.size == 0 else min(scene["fps"], scene["speed"] / float(np.median(steps)))
+
+
+def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
+    """Draw every frame of ``scene`` with matplotlib's 3-D axes and save it through ``make_writer(fps)``."""
     from matplotlib import animation
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -156,23 +181,42 @@ def write_gif(scene: dict, out: str | Path, dpi: int = 80) -> Path:
         return []
 
     anim = animation.FuncAnimation(fig, draw, frames=len(scene["time"]), blit=False)
-    # frames are 1/fps apart in playback unless the result has fewer samples than frames
-    steps = np.diff(scene["time"])
-    fps = scene["fps"] if steps.size == 0 else min(scene["fps"], scene["speed"] / float(np.median(steps)))
     try:
-        _atomic_write(Path(out), lambda p: anim.save(p, writer=animation.PillowWriter(fps=fps), dpi=dpi))
+        _atomic_write(out, lambda p: anim.save(p, writer=make_writer(playback_fps(scene)), dpi=dpi))
     finally:
         plt.close(fig)
-    return Path(out)
+    return out
+
+
+def write_gif(scene: dict, out: str | Path, dpi: int = 80) -> Path:
+    """An animated GIF of the scene (matplotlib 3-D axes, Pillow writer)."""
+    from matplotlib import animation
+    return _write_frames(scene, Path(out), lambda fps: animation.PillowWriter(fps=fps), dpi)
+
+
+def write_mp4(scene: dict, out: str | Path, dpi: int = 80) -> Path:
+    """An H.264 MP4 of the scene (matplotlib 3-D axes, ffmpeg of :func:`ffmpeg_executable`; 400×400
+    pixels at the default dpi, yuv420p so that common players open it)."""
+    import matplotlib
+    from matplotlib import animation
+    exe = ffmpeg_executable()
+
+    def writer(fps: float):
+        matplotlib.rcParams["animation.ffmpeg_path"] = exe
+        return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+
+    return _write_frames(scene, Path(out), writer, dpi)
 
 
 def write_animation(scene: dict, out: str | Path) -> Path:
-    """HTML or GIF by the suffix of ``out``."""
+    """HTML, GIF or MP4 by the suffix of ``out``."""
     suffix = Path(out).suffix.lower()
     if suffix == ".html":
         return write_html(scene, out)
     if suffix == ".gif":
         return write_gif(scene, out)
+    if suffix == ".mp4":
+        return write_mp4(scene, out)
     raise SpecError(f"--out {out}: unsupported animation format {suffix!r}; use {' or '.join(SUFFIXES)}")
 
 

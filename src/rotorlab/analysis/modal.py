@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -63,6 +63,9 @@ class Mode:
     dominant_states : tuple[tuple[str, float], ...]
         The states with the largest normalised eigenvector components and their share
         (|v_i|²/‖v‖², or the participation factor with ``measure='participation'``), largest first.
+    eigenvector : numpy.ndarray or None
+        The right eigenvector v of λ (complex, unit 2-norm; in the states of the table), as
+        ``numpy.linalg.eig`` gives it: δξ(t) = Re(c v e^{λt}) is the mode's free motion.
     """
 
     eigenvalue: complex
@@ -76,6 +79,7 @@ class Mode:
     time_to_double: float
     stability: str
     dominant_states: tuple
+    eigenvector: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def dominant_text(self) -> str:
         return ", ".join(f"{n} ({100 * s:.0f}%)" for n, s in self.dominant_states)
@@ -224,8 +228,12 @@ def modes(lin, *, n_dominant: int = 3, measure: str = "eigenvector", neutral_tol
                 used[cands[0]] = True
             if lk.imag < 0:
                 lk = lk.conjugate()
+                vec = np.conj(V[:, k])
+            else:
+                vec = V[:, k]
         else:
             lk = complex(lk.real, 0.0)
+            vec = np.real(V[:, k])            # a real eigenvalue of a real A has a real eigenvector
         if measure == "eigenvector":
             weights = np.abs(V[:, k]) ** 2
         else:
@@ -235,12 +243,12 @@ def modes(lin, *, n_dominant: int = 3, measure: str = "eigenvector", neutral_tol
         order = np.argsort(-share, kind="stable")
         dominant = [(names[i], float(share[i])) for i in order[:n_dominant]
                     if share[i] >= min_share or i == order[0]]
-        rows.append(_mode(lk, pair, neutral_tol * scale, tuple(dominant)))
+        rows.append(_mode(lk, pair, neutral_tol * scale, tuple(dominant), vec))
     rows.sort(key=lambda m: (round(m.natural_frequency, 12), -m.eigenvalue.real))
     return ModeTable(tuple(rows), tuple(names), measure)
 
 
-def _mode(lam: complex, pair: bool, neutral: float, dominant) -> Mode:
+def _mode(lam: complex, pair: bool, neutral: float, dominant, vector=None) -> Mode:
     sigma = lam.real
     wn = abs(lam)
     zeta = -sigma / wn if wn > neutral else math.nan  # not defined for λ = 0 (within the tolerance)
@@ -255,7 +263,8 @@ def _mode(lam: complex, pair: bool, neutral: float, dominant) -> Mode:
     t_double = _LN2 / sigma if stability == "unstable" else math.nan
     return Mode(eigenvalue=lam, pair=pair, natural_frequency=wn, frequency_hz=wn / (2 * math.pi),
                 damped_frequency=abs(lam.imag), damping_ratio=zeta, time_constant=tau, time_to_half=t_half,
-                time_to_double=t_double, stability=stability, dominant_states=dominant)
+                time_to_double=t_double, stability=stability, dominant_states=dominant,
+                eigenvector=vector)
 
 
 # ----------------------------------------------------------------------------------------------

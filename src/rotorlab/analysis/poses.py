@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import SpecError
 from ..sim.result import Result
 
-__all__ = ["BodyPoses", "body_poses", "frame_times", "check_result_model"]
+__all__ = ["BodyPoses", "body_poses", "poses_at", "result_inputs", "frame_times", "check_result_model"]
 
 
 @dataclass(frozen=True)
@@ -64,17 +64,35 @@ def body_poses(model, result: Result, indices: np.ndarray | None = None) -> Body
     check_result_model(model, result)
     idx = np.arange(len(result)) if indices is None else np.asarray(indices, int)
     X = np.column_stack([result[n][idx] for n in model.state_names])
-    U = np.column_stack([result[f"input.{n}"][idx] if f"input.{n}" in result
-                         else np.full(idx.size, model.default_input()[k])
-                         for k, n in enumerate(model.input_names)]) if model.nu else np.zeros((idx.size, 0))
+    U = result_inputs(model, result, idx)
     params = result.metadata.get("parameters", {})
     p = model.parameters({k: v for k, v in params.items() if k in model.parameter_names})
-    t = result.time[idx]
-    fn = model.functions["poses"].map(max(idx.size, 1))
-    if idx.size == 0:
-        raw = np.zeros((0, 12 * len(model.body_names)))
-    else:
-        raw = np.asarray(fn(t[None, :], X.T, U.T, np.tile(np.asarray(p, float)[:, None], (1, idx.size)))).T
+    return poses_at(model, result.time[idx], X, U, p)
+
+
+def result_inputs(model, result: Result, idx: np.ndarray) -> np.ndarray:
+    """The inputs (len(idx), nu) at the samples ``idx``: the stored ``input.*`` channels, else the
+    model's default input."""
+    if not model.nu:
+        return np.zeros((len(idx), 0))
+    return np.column_stack([result[f"input.{n}"][idx] if f"input.{n}" in result
+                            else np.full(len(idx), model.default_input()[k])
+                            for k, n in enumerate(model.input_names)])
+
+
+def poses_at(model, t: np.ndarray, X: np.ndarray, U: np.ndarray, p) -> BodyPoses:
+    """Poses of all bodies at times ``t`` (N,), states ``X`` (N, nx), inputs ``U`` (N, nu) and the
+    parameter vector ``p``, through the model's ``poses`` function."""
+    t = np.asarray(t, float)
+    n = t.size
     nb = len(model.body_names)
-    raw = raw.reshape(idx.size, nb, 12)
-    return BodyPoses(t, list(model.body_names), raw[:, :, :3].copy(), raw[:, :, 3:].reshape(idx.size, nb, 3, 3).transpose(0, 1, 3, 2))
+    if n == 0:
+        raw = np.zeros((0, 12 * nb))
+    else:
+        fn = model.functions["poses"].map(n)
+        U = np.asarray(U, float).reshape(n, model.nu)
+        raw = np.asarray(fn(t[None, :], np.asarray(X, float).T, U.T,
+                            np.tile(np.asarray(p, float).reshape(-1, 1), (1, n)))).T
+    raw = raw.reshape(n, nb, 12)
+    return BodyPoses(t, list(model.body_names), raw[:, :, :3].copy(),
+                     raw[:, :, 3:].reshape(n, nb, 3, 3).transpose(0, 1, 3, 2))

@@ -148,11 +148,35 @@ def modes_cmd(vehicle: str = VEHICLE, at: Path | None = AT, allow: bool = ALLOW,
                                                      "by eigenvector share (depends on the states' units)"),
               hide_neutral: bool = typer.Option(False, "--hide-neutral", help="Leave out the neutral modes of "
                                                 "positions and heading"),
+              animate: int | None = typer.Option(None, "--animate", help="Animate mode number MODE (the # column) "
+                                                 "as motion of the bodies; with --out"),
+              out: Path | None = typer.Option(None, "--out", help="Mode animation: .html, .gif or .mp4"),
+              amplitude: float | None = typer.Option(None, "--amplitude", help="Largest body displacement of the "
+                                                     "mode animation [m] (default: 15% of the vehicle's size)"),
               as_json: bool = JSON) -> None:
-    """Eigenvalues with frequency [rad/s and Hz], damping, time to half/double amplitude and dominant states."""
+    """Eigenvalues with frequency [rad/s and Hz], damping, time to half/double amplitude and dominant states;
+    with --animate MODE --out FILE, an animation of that mode."""
     from ..analysis import modes
+    from ..errors import SpecError
+    if (animate is None) != (out is None):
+        raise SpecError("--animate MODE and --out FILE go together (the mode to draw and the file to draw it to)")
+    if out is not None:
+        from ..plots.animation import SUFFIXES
+        _check_out(out, tuple(SUFFIXES), inputs={"the vehicle file": vehicle, "--at": at})
+        if amplitude is not None:
+            from .common import check_finite
+            check_finite(amplitude, "--amplitude", positive=True)
     model, lin, how = _linear(vehicle, at, allow, set_)
     table = modes(lin, measure=measure)
+    if animate is not None:
+        from ..analysis.mode_shapes import mode_motion
+        from ..plots.animation import animate_mode
+        motion = mode_motion(model, lin, table, animate, amplitude=amplitude)
+        path = animate_mode(model, motion, out)
+        m = motion.mode
+        console.print(f"mode {animate} of {model.name} at {how}: λ = {m.eigenvalue:.4g} 1/s, largest displacement "
+                      f"{motion.displacement:.3g} m; saved {path} ({path.stat().st_size / 1e3:.0f} kB)")
+        return
     positions = {f"{j}.{a}" for j, _c, _q in model.free_joints for a in ("x", "y", "z", "dtheta_z")}
     shown_modes = [m for m in table if not (hide_neutral and _neutral_rigid_body(m, positions))]
     hidden = len(table) - len(shown_modes)

@@ -19,7 +19,7 @@ from ..analysis.poses import BodyPoses
 from ..errors import SpecError
 
 __all__ = ["scene_data", "write_html", "write_gif", "write_mp4", "write_animation", "ffmpeg_executable", "animate_result",
-           "SUFFIXES"]
+           "animate_mode", "SUFFIXES"]
 
 SUFFIXES = (".html", ".gif", ".mp4")
 _COLORS = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d"]
@@ -137,8 +137,8 @@ def playback_fps(scene: dict) -> float:
 
 
 def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
-    """Draw every frame of ``scene`` with matplotlib's 3-D axes and save it through ``make_writer(fps)``."""
-    from matplotlib import animation
+    """Draw every frame of ``scene`` with matplotlib's 3-D axes and save it through ``make_writer(fps)``
+    (one draw per frame: the axes, labels and artists are made once and updated)."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     from .figure_file import pyplot
@@ -149,40 +149,48 @@ def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
     ext = scene["extent"]
     fig = plt.figure(figsize=(5, 5))
     ax = fig.add_subplot(projection="3d")
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x north [m]")
+    ax.set_ylabel("−y (west) [m]")
+    ax.set_zlabel("−z up [m]")
+    for k, col in enumerate(("r", "g", "b")):       # world (NED) axes x, y, z at the origin
+        e = np.zeros(3)
+        e[k] = 0.5 * ext
+        e *= flip
+        ax.plot([0, e[0]], [0, e[1]], [0, e[2]], color=col, lw=1.5)
+        ax.text(e[0], e[1], e[2], "xyz"[k], color=col)
+    polys = _world_faces(scene, 0)
+    bodies = Poly3DCollection([v for v, _c, _a in polys], facecolors=[c for _v, c, _a in polys], alpha=0.8,
+                              edgecolors="k", linewidths=0.3)
+    ax.add_collection3d(bodies)
+    (path_line,) = ax.plot(trail[:1, 0], trail[:1, 1], trail[:1, 2], color="C3", lw=1)
+    title = ax.set_title("", fontsize=9)
+    if scene["camera"] == "fixed":
+        lo, hi = trail.min(axis=0) - ext, trail.max(axis=0) + ext
+        half, mid = 0.5 * (hi - lo).max(), 0.5 * (hi + lo)
+        ax.set_xlim(mid[0] - half, mid[0] + half)
+        ax.set_ylim(mid[1] - half, mid[1] + half)
+        ax.set_zlim(mid[2] - half, mid[2] + half)
 
-    def draw(frame: int):
-        ax.cla()
+    def draw(frame: int) -> None:
         if scene["camera"] == "follow":
             c = trail[frame]
-            lo, hi = c - ext, c + ext
-        else:
-            lo, hi = trail.min(axis=0) - ext, trail.max(axis=0) + ext
-            half = 0.5 * (hi - lo).max()
-            mid = 0.5 * (hi + lo)
-            lo, hi = mid - half, mid + half
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_zlim(lo[2], hi[2])
-        ax.set_box_aspect((1, 1, 1))
-        ax.set_xlabel("x north [m]")
-        ax.set_ylabel("−y (west) [m]")
-        ax.set_zlabel("−z up [m]")
-        polys = _world_faces(scene, frame)
-        ax.add_collection3d(Poly3DCollection([v for v, _c, _a in polys], facecolors=[c for _v, c, _a in polys],
-                                             alpha=0.8, edgecolors="k", linewidths=0.3))
-        ax.plot(trail[:frame + 1, 0], trail[:frame + 1, 1], trail[:frame + 1, 2], color="C3", lw=1)
-        for k, col in enumerate(("r", "g", "b")):       # world (NED) axes x, y, z at the origin
-            e = np.zeros(3)
-            e[k] = 0.5 * ext
-            e *= flip
-            ax.plot([0, e[0]], [0, e[1]], [0, e[2]], color=col, lw=1.5)
-            ax.text(e[0], e[1], e[2], "xyz"[k], color=col)
-        ax.set_title(f"{scene['title']}  t = {scene['time'][frame]:.2f} s", fontsize=9)
-        return []
+            ax.set_xlim(c[0] - ext, c[0] + ext)
+            ax.set_ylim(c[1] - ext, c[1] + ext)
+            ax.set_zlim(c[2] - ext, c[2] + ext)
+        bodies.set_verts([v for v, _c, _a in _world_faces(scene, frame)])
+        path_line.set_data_3d(trail[:frame + 1, 0], trail[:frame + 1, 1], trail[:frame + 1, 2])
+        title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.2f} s")
 
-    anim = animation.FuncAnimation(fig, draw, frames=len(scene["time"]), blit=False)
+    def save(tmp: Path) -> None:
+        writer = make_writer(playback_fps(scene))
+        with writer.saving(fig, str(tmp), dpi):
+            for frame in range(len(scene["time"])):
+                draw(frame)
+                writer.grab_frame()
+
     try:
-        _atomic_write(out, lambda p: anim.save(p, writer=make_writer(playback_fps(scene)), dpi=dpi))
+        _atomic_write(out, save)
     finally:
         plt.close(fig)
     return out
@@ -393,4 +401,23 @@ def animate_result(model, result, out: str | Path, *, speed: float = 1.0, fps: f
     poses = body_poses(model, result, frame_times(result.time, fps, speed))
     shapes = display_geometry(model.spec, result.metadata.get("parameters"))
     scene = scene_data(shapes, poses, title=f"{model.name}", camera=camera, speed=speed, fps=fps)
+    return write_animation(scene, out)
+
+
+def animate_mode(model, motion, out: str | Path, *, playback_period: float = 2.0) -> Path:
+    """Write the animation of a mode (:func:`rotorlab.analysis.mode_shapes.mode_motion`) to ``out``:
+    one period of the mode, played in ``playback_period`` seconds, looped, fixed camera; the clock
+    shows the time within the period."""
+    from ..analysis.display_geometry import display_geometry
+    if Path(out).suffix.lower() not in SUFFIXES:
+        raise SpecError(f"--out {out}: unsupported animation format {Path(out).suffix!r}; use {' or '.join(SUFFIXES)}")
+    m = motion.mode
+    kind = (f"f = {m.damped_frequency / (2 * np.pi):.4g} Hz, ζ = {m.damping_ratio:.3g}" if m.pair
+            else f"real, λ = {m.eigenvalue.real:.4g} 1/s")
+    title = f"{model.name} mode {motion.index}: {kind} (largest displacement {motion.displacement:.3g} m)"
+    speed = motion.period / playback_period
+    fps = (motion.time.size - 1) / playback_period
+    shapes = display_geometry(model.spec, dict(zip(model.parameter_names, np.asarray(motion.p, float).tolist())))
+    scene = scene_data(shapes, motion.poses, title=title, camera="fixed", speed=speed,
+                       fps=fps)
     return write_animation(scene, out)

@@ -31,6 +31,18 @@ def rotor_demo():
     return rotorlab.load("flapping-rotor-demo")
 
 
+@pytest.fixture(scope="session")
+def chromium():
+    """Headless Chromium for tests of the HTML pages (tests/browser.py): installed with apt-get when
+    missing and possible (root), else the test is skipped with the reason."""
+    from browser import MISSING_REASON, find_chromium
+    path = find_chromium()
+    if path is None:
+        import browser
+        pytest.skip(f"browser test not run: {browser.MISSING_REASON or MISSING_REASON}")
+    return path
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261213)

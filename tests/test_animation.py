@@ -194,27 +194,35 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
         {"keep.html", *(["bad.nc"] if case == "corrupt" else [])})
 
 
-def test_headless_chromium_draws_the_scene(spin_file, tmp_path):
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser is None:
-        pytest.skip("chromium is not installed (apt-get install chromium): browser check not run")
-    from PIL import Image
+def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
+    """The page in a real browser (CDP, tests/browser.py): no console errors; the canvas is drawn;
+    pressing play moves the scene; the slider sets the time shown, to the frame's time."""
+    from browser import Browser
     out = tmp_path / "spin.html"
-    assert CliRunner().invoke(app, ["animate", str(spin_file), "--out", str(out), "--fps", "5"]).exit_code == 0
-
-    def screenshot(moment: float) -> np.ndarray:     # the page opened paused at t = moment (URL #t=...)
-        shot = tmp_path / f"shot{moment}.png"
-        subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", f"--screenshot={shot}",
-                        "--window-size=640,480", "--virtual-time-budget=1000", f"{out.as_uri()}#t={moment}"],
-                       capture_output=True, timeout=60)
-        assert shot.exists()
-        return np.asarray(Image.open(shot).convert("RGB"), dtype=int)[60:]     # below the control bar
-
-    start, later = screenshot(0.0), screenshot(0.6)
+    assert CliRunner().invoke(app, ["animate", str(spin_file), "--out", str(out), "--fps", "10"]).exit_code == 0
+    times = _scene(out.read_text(encoding="utf-8"))["time"]
     background = np.array([0xF4, 0xF6, 0xF8])
-    drawn = np.abs(start - background).sum(axis=2) > 30
-    assert drawn.mean() > 0.005, f"only {drawn.mean():.4%} of the canvas differs from the background"
-    assert (np.abs(start - later).sum(axis=2) > 30).mean() > 0.001      # the body turned by 1.2 rad
+    with Browser(chromium, 640, 480) as page:
+        page.open(out, "#t=0")                   # opens paused at t = 0
+        top = int(page.evaluate("document.getElementById('view').getBoundingClientRect().top")) + 2
+        start = page.screenshot()[top:]
+        drawn = np.abs(start - background).sum(axis=2) > 30
+        assert drawn.mean() > 0.005, f"only {drawn.mean():.4%} of the canvas differs from the background"
+        assert page.evaluate("document.getElementById('clock').textContent") == "t = 0.00 s"
+        page.evaluate("document.getElementById('play').click()")
+        page.evaluate("new Promise(r => setTimeout(r, 400))")      # 0.4 s of playback at real speed
+        later = page.screenshot()[top:]
+        assert page.evaluate("window.rotorlabScene.frame()") > 0
+        assert (np.abs(start - later).sum(axis=2) > 30).mean() > 0.001     # the body turned
+        for k in (3, 7, len(times) - 1):          # the slider picks frame k: the clock shows its time
+            shown = page.evaluate(f"(() => {{ const s = document.getElementById('slider'); s.value = '{k}';"
+                                  "s.dispatchEvent(new Event('input')); "
+                                  "return document.getElementById('clock').textContent; })()")
+            assert shown == f"t = {times[k]:.2f} s"
+        assert page.errors == []
+        page.evaluate("console.error('the check sees console errors')")      # the detector itself works
+        page.evaluate("1")
+        assert page.errors == ["the check sees console errors"]
 
 
 def _with_geometry(tmp_path, geometry: str):

@@ -356,8 +356,9 @@ _SCRIPT = r"""
       const span = S.time[n - 1] - S.time[0];
       if (acc > span) { acc = 0; frame = 0; }
       while (frame < n - 1 && S.time[frame + 1] - S.time[0] <= acc) frame++;
+      draw();                       // paused: drawn only when something changes (no idle CPU)
     }
-    last = now; draw(); window.requestAnimationFrame(tick);
+    last = now; window.requestAnimationFrame(tick);
   }
   button.addEventListener("click", function () {
     playing = !playing; button.textContent = playing ? "pause" : "play"; acc = S.time[frame] - S.time[0];

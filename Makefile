@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 PRESET ?= flapping-rotor-demo
 OUT    ?= out
 
-.PHONY: run test lint bench bench-intermeshing intermeshing mutations clean
+.PHONY: run test lint bench bench-intermeshing intermeshing mutations browser clean
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "rotorlab needs Python >= 3.11, found " + sys.version.split()[0])'
@@ -28,6 +28,10 @@ run: $(STAMP)
 test: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks examples
 	$(PY) -m pytest -q -n auto --dist loadgroup
+
+# headless Chromium for the browser tests (Debian's package; needs root and apt-get)
+browser:
+	$(PYTHON) tests/browser.py --install
 
 lint: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks examples

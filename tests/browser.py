@@ -55,11 +55,11 @@ def find_chromium(install: bool = True) -> str | None:
         found = _which()
         if found is None:
             env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-            run = subprocess.run(["apt-get", "install", "-y", "--no-install-recommends", "chromium"],
+            run = subprocess.run(["apt-get", "-o", "DPkg::Lock::Timeout=600", "install", "-y", "--no-install-recommends", "chromium"],
                                  capture_output=True, text=True, env=env, timeout=900)
             if run.returncode != 0:          # a stale package list: update once and retry
                 subprocess.run(["apt-get", "update"], capture_output=True, env=env, timeout=600)
-                run = subprocess.run(["apt-get", "install", "-y", "--no-install-recommends", "chromium"],
+                run = subprocess.run(["apt-get", "-o", "DPkg::Lock::Timeout=600", "install", "-y", "--no-install-recommends", "chromium"],
                                      capture_output=True, text=True, env=env, timeout=900)
             found = _which()
             if found is None:
@@ -231,3 +231,12 @@ class Browser:
         from PIL import Image
         data = base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
         return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"), dtype=int)
+
+
+if __name__ == "__main__":          # `python3 tests/browser.py --install`: .ci/run and `make browser`
+    import sys
+    if sys.argv[1:] != ["--install"]:
+        sys.exit("usage: python3 tests/browser.py --install")
+    start = time.monotonic()
+    path = find_chromium()
+    print(f"chromium: {path or MISSING_REASON} ({time.monotonic() - start:.0f} s)")

@@ -55,12 +55,12 @@ def find_chromium(install: bool = True) -> str | None:
         found = _which()
         if found is None:
             env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-            run = subprocess.run(["apt-get", "-o", "DPkg::Lock::Timeout=600", "install", "-y", "--no-install-recommends", "chromium"],
-                                 capture_output=True, text=True, env=env, timeout=900)
+            command = ["apt-get", "-o", "DPkg::Lock::Timeout=600", "install", "-y", "--no-install-recommends",
+                       "chromium"]
+            run = subprocess.run(command, capture_output=True, text=True, env=env, timeout=900)
             if run.returncode != 0:          # a stale package list: update once and retry
                 subprocess.run(["apt-get", "update"], capture_output=True, env=env, timeout=600)
-                run = subprocess.run(["apt-get", "-o", "DPkg::Lock::Timeout=600", "install", "-y", "--no-install-recommends", "chromium"],
-                                     capture_output=True, text=True, env=env, timeout=900)
+                run = subprocess.run(command, capture_output=True, text=True, env=env, timeout=900)
             found = _which()
             if found is None:
                 tail = (run.stderr or run.stdout).strip().splitlines()[-1:] or ["?"]

@@ -1,6 +1,7 @@
 """Display geometry of a vehicle: shapes attached to bodies, derived from the description's data.
 
-Shapes of the description's ``geometry`` (``rotorlab.spec.geometry``) are drawn as given; every
+Shapes of the description's ``geometry`` (``rotorlab.spec.geometry``) are drawn as given; a flexible
+body is drawn as a thin beam along its span (bent over a run: ``rotorlab.analysis.deformation``); every
 other body is drawn as the homogeneous box with the same principal moments of inertia and the same
 mass (for a box of sides a, b, c: I_1 = m (b² + c²)/12, ..., so a² = 6 (I_2 + I_3 − I_1)/m), along
 its principal axes; a rotor load adds its rotor: a ``rotor_disc`` its disc (radius R, at the hub
@@ -26,9 +27,10 @@ MIN_SIDE = 0.01
 
 @dataclass(frozen=True)
 class Shape:
-    """One drawable shape on ``body``: ``kind`` ``box``, ``cylinder`` (axis z) or ``sphere`` (``size`` =
-    extents along its axes) or ``disc`` (``size`` = [radius, radius, 0]); ``center`` in body axes,
-    ``rotation`` the shape axes to body axes."""
+    """One drawable shape on ``body``: ``kind`` ``box``, ``cylinder`` (axis z), ``sphere`` or ``beam``
+    (a box in segments along x, so that it can be drawn bent) (``size`` = extents along its axes) or
+    ``disc`` (``size`` = [radius, radius, 0]); ``center`` in body axes, ``rotation`` the shape axes to
+    body axes."""
 
     body: str
     kind: str
@@ -84,8 +86,9 @@ def display_geometry(spec: VehicleSpec, parameters: dict[str, float] | None = No
             continue
         if isinstance(b, FlexibleBodySpec):    # a beam along its x axis from the clamped root (undeformed)
             L = float(b.beam.length)
-            shapes.append(Shape(b.name, "box", (L / 2, 0.0, 0.0), ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
-                                (L, MIN_SIDE, MIN_SIDE), "beam"))
+            side = max(MIN_SIDE, L / 40)
+            shapes.append(Shape(b.name, "beam", (L / 2, 0.0, 0.0), ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
+                                (L, side, side), "beam"))
             continue
         I = b.inertia
         v = {k: _value(getattr(I, k), params, ins) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")}

@@ -15,7 +15,8 @@ attitude stays a rotation at any amplitude); prescribed coordinates (a rotor's a
 their value at the point. The scale a makes the largest displacement of any body equal to the
 ``amplitude`` asked for, with a body's displacement measured as the move of its reference point
 plus the angle it turns times its size r_b (the farthest point of its display shapes from its
-origin), an upper bound on the move of every point of its picture.
+origin), an upper bound on the move of every point of its picture, plus the largest deflection of a
+bending shape (a flexible body or a flapping disc, :mod:`rotorlab.analysis.deformation`).
 """
 
 from __future__ import annotations
@@ -90,12 +91,37 @@ def _body_sizes(shapes, bodies: list[str]) -> np.ndarray:
     return r
 
 
-def _displacement(poses: BodyPoses, ref: BodyPoses, sizes: np.ndarray) -> float:
-    """max over time and bodies of |Δp_b| + r_b·(angle of R_b R_b,ref^T)."""
+def _displacement(poses: BodyPoses, ref: BodyPoses, sizes: np.ndarray, bending: float = 0.0) -> float:
+    """max over time and bodies of |Δp_b| + r_b·(angle of R_b R_b,ref^T) + the largest deflection of
+    a flexible shape (``bending``)."""
     dp = np.linalg.norm(poses.positions - ref.positions[:1], axis=2)
     rel = np.einsum("nbij,bkj->nbik", poses.rotations, ref.rotations[0])
     cos = np.clip(0.5 * (np.trace(rel, axis1=2, axis2=3) - 1.0), -1.0, 1.0)
-    return float(np.max(dp + sizes[None, :] * np.arccos(cos), initial=0.0))
+    return float(np.max(dp + sizes[None, :] * np.arccos(cos), initial=0.0)) + bending
+
+
+def _sample_points(shape) -> np.ndarray:
+    """Points of a shape in body axes: along its axes and at its corners (a disc: its rim)."""
+    c, R = np.asarray(shape.center, float), np.asarray(shape.rotation, float)
+    if shape.kind == "disc":
+        a = np.linspace(0.0, 2 * np.pi, 16, endpoint=False)
+        local = shape.size[0] * np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)])
+    else:
+        h = 0.5 * np.asarray(shape.size, float)
+        u = np.linspace(-1.0, 1.0, 13)
+        local = np.vstack([np.outer(u, e) * h for e in np.eye(3)]
+                          + [np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)]) * h])
+    return c + local @ R.T
+
+
+def _bending(model, shapes, t, X, U, p) -> float:
+    """The largest move of a point of a deforming shape (flexible body, flapping disc) [m]."""
+    from .deformation import shape_deformations
+    worst = 0.0
+    for k, deform in shape_deformations(model, shapes, t, X, U, p).items():
+        pts = _sample_points(shapes[k])
+        worst = max(worst, float(np.max(np.linalg.norm(deform(pts) - pts[None], axis=2), initial=0.0)))
+    return worst
 
 
 def mode_motion(model, lin, table, index: int, *, amplitude: float | None = None, frames: int = 48,
@@ -127,6 +153,10 @@ def mode_motion(model, lin, table, index: int, *, amplitude: float | None = None
         X = np.array([reduced_to_full(model, lin, a * np.real(v * w)) for w in wave])
         return X, replace(poses_at(model, lin.t + t, X, U, p), time=t)
 
+    def measure(a: float):
+        X, poses = motion(a)
+        return X, poses, _displacement(poses, ref, sizes, _bending(model, shapes, lin.t + t, X, U, p))
+
     ref = poses_at(model, np.array([lin.t]), np.asarray(lin.x0, float)[None, :], U[:1], p)
     sizes = _body_sizes(shapes, ref.bodies)
     if amplitude is None:
@@ -134,14 +164,13 @@ def mode_motion(model, lin, table, index: int, *, amplitude: float | None = None
                                + sizes, initial=0.0))
         amplitude = 0.15 * max(vehicle, 0.05)
     probe = 1e-4 / max(float(np.max(np.abs(v))), 1e-300)
-    d = _displacement(motion(probe)[1], ref, sizes)
+    d = measure(probe)[2]
     if not d > 1e-12 * probe:
         states = ", ".join(nm for nm, _w in mode.dominant_states)
         raise SpecError(f"mode {index} ({states}) moves no body: nothing to animate")
     scale = probe * amplitude / d
     for _ in range(30):              # the poses are nonlinear in the scale: correct it to the amplitude
-        X, poses = motion(scale)
-        d = _displacement(poses, ref, sizes)
+        X, poses, d = measure(scale)
         if abs(d / amplitude - 1.0) < 1e-10:
             break
         scale *= amplitude / d

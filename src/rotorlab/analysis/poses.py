@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import SpecError
 from ..sim.result import Result
 
-__all__ = ["BodyPoses", "body_poses", "poses_at", "result_inputs", "frame_times", "check_result_model"]
+__all__ = ["BodyPoses", "body_poses", "frame_states", "poses_at", "result_inputs", "frame_times", "check_result_model"]
 
 
 @dataclass(frozen=True)
@@ -61,13 +61,19 @@ def frame_times(time: np.ndarray, fps: float, speed: float = 1.0) -> np.ndarray:
 
 def body_poses(model, result: Result, indices: np.ndarray | None = None) -> BodyPoses:
     """Poses of all bodies of ``model`` at the result's samples ``indices`` (default: all)."""
+    return poses_at(model, *frame_states(model, result, indices))
+
+
+def frame_states(model, result: Result, indices: np.ndarray | None = None):
+    """(t (N,), X (N, nx), U (N, nu), p) of ``result`` at the samples ``indices`` (default: all),
+    after checking that the result is a run of ``model``."""
     check_result_model(model, result)
     idx = np.arange(len(result)) if indices is None else np.asarray(indices, int)
-    X = np.column_stack([result[n][idx] for n in model.state_names])
+    X = np.column_stack([result[n][idx] for n in model.state_names]) if idx.size else np.zeros((0, model.nx))
     U = result_inputs(model, result, idx)
     params = result.metadata.get("parameters", {})
     p = model.parameters({k: v for k, v in params.items() if k in model.parameter_names})
-    return poses_at(model, result.time[idx], X, U, p)
+    return result.time[idx], X, U, p
 
 
 def result_inputs(model, result: Result, idx: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ __all__ = ["scene_data", "write_html", "write_gif", "write_mp4", "write_animatio
 SUFFIXES = (".html", ".gif", ".mp4")
 _COLORS = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d"]
 _DISC_SEGMENTS = 32
+_BEAM_SEGMENTS = 12
 
 
 def _shape_mesh(shape: Shape) -> tuple[np.ndarray, list[list[int]]]:
@@ -44,6 +45,14 @@ def _shape_mesh(shape: Shape) -> tuple[np.ndarray, list[list[int]]]:
                  for k in range(len(rings) - 1) for i in range(n)]
         if shape.kind == "cylinder":
             faces += [list(range(n))[::-1], list(range(n, 2 * n))]
+    elif shape.kind == "beam":            # a square tube in _BEAM_SEGMENTS segments along x
+        L, w, h = shape.size
+        xs = np.linspace(-0.5 * L, 0.5 * L, _BEAM_SEGMENTS + 1)
+        corners = [(-0.5 * w, -0.5 * h), (0.5 * w, -0.5 * h), (0.5 * w, 0.5 * h), (-0.5 * w, 0.5 * h)]
+        local = np.array([[x, y, z] for x in xs for y, z in corners])
+        faces = [[4 * k + i, 4 * k + (i + 1) % 4, 4 * (k + 1) + (i + 1) % 4, 4 * (k + 1) + i]
+                 for k in range(_BEAM_SEGMENTS) for i in range(4)]
+        faces += [[3, 2, 1, 0], [4 * _BEAM_SEGMENTS + i for i in range(4)]]
     elif shape.kind == "disc":
         a = np.linspace(0.0, 2 * np.pi, _DISC_SEGMENTS, endpoint=False)
         local = np.column_stack([shape.size[0] * np.cos(a), shape.size[0] * np.sin(a), np.zeros_like(a)])
@@ -56,21 +65,33 @@ def _shape_mesh(shape: Shape) -> tuple[np.ndarray, list[list[int]]]:
 
 
 def scene_data(shapes: list[Shape], poses: BodyPoses, title: str = "", camera: str = "follow",
-               speed: float = 1.0, fps: float = 25.0, trail_body: str | None = None) -> dict:
-    """The JSON-able scene: meshes in body axes, per-frame body poses, trail and settings."""
+               speed: float = 1.0, fps: float = 25.0, trail_body: str | None = None,
+               deformations: dict | None = None) -> dict:
+    """The JSON-able scene: meshes in body axes, per-frame body poses, trail and settings.
+    ``deformations`` maps a shape's index to a function of its body-axis vertices (nv, 3) giving
+    them at every frame (N, nv, 3) (:func:`rotorlab.analysis.deformation.shape_deformations`);
+    such a mesh carries its vertices per frame (``frames``)."""
     if camera not in ("follow", "fixed"):
         raise SpecError(f"--camera {camera!r}: use follow or fixed")
     index = {b: k for k, b in enumerate(poses.bodies)}
     meshes = []
     extent = 0.0
-    for s in shapes:
+    deformations = deformations or {}
+    for k, s in enumerate(shapes):
         if s.body not in index:
             raise SpecError(f"geometry on unknown body {s.body!r}; bodies: {', '.join(poses.bodies)}")
         verts, faces = _shape_mesh(s)
         extent = max(extent, float(np.abs(verts).max(initial=0.0)))
-        meshes.append({"body": index[s.body], "verts": np.round(verts, 5).tolist(), "faces": faces,
-                       "color": s.color or ("#bbbbbb" if s.kind == "disc" else _COLORS[index[s.body] % len(_COLORS)]),
-                       "alpha": 0.35 if s.kind == "disc" else 1.0, "name": s.source})
+        mesh = {"body": index[s.body], "verts": np.round(verts, 5).tolist(), "faces": faces,
+                "color": s.color or ("#bbbbbb" if s.kind == "disc" else _COLORS[index[s.body] % len(_COLORS)]),
+                "alpha": 0.35 if s.kind == "disc" else 1.0, "name": s.source}
+        if k in deformations:
+            frames = np.asarray(deformations[k](verts), float)
+            if frames.shape != (len(poses.time), *verts.shape):
+                raise SpecError(f"deformation of shape {k} ({s.source}): {frames.shape} vertices, expected "
+                                f"{(len(poses.time), *verts.shape)}")
+            mesh["frames"] = np.round(frames, 5).tolist()
+        meshes.append(mesh)
     trail = index.get(trail_body, 0) if trail_body else 0
     pos = poses.positions
     extent = max(extent + float(np.abs(pos - pos[:, trail:trail + 1]).max(initial=0.0)), 0.1)
@@ -108,7 +129,8 @@ def _world_faces(scene: dict, frame: int) -> list[tuple[np.ndarray, str, float]]
         b = mesh["body"]
         R = np.asarray(scene["rot"][frame][b]).reshape(3, 3)
         p = np.asarray(scene["pos"][frame][b])
-        verts = (np.asarray(mesh["verts"]) @ R.T + p) * flip
+        body = mesh["frames"][frame] if "frames" in mesh else mesh["verts"]
+        verts = (np.asarray(body) @ R.T + p) * flip
         for f in mesh["faces"]:
             out.append((verts[f], mesh["color"], mesh["alpha"]))
     return out
@@ -297,7 +319,7 @@ _SCRIPT = r"""
   }
   function world(mesh, k) {
     const R = S.rot[k][mesh.body], p = S.pos[k][mesh.body];
-    return mesh.verts.map(function (v) {
+    return (mesh.frames ? mesh.frames[k] : mesh.verts).map(function (v) {
       return disp([R[0] * v[0] + R[1] * v[1] + R[2] * v[2] + p[0],
                    R[3] * v[0] + R[4] * v[1] + R[5] * v[2] + p[1],
                    R[6] * v[0] + R[7] * v[1] + R[8] * v[2] + p[2]]);
@@ -391,17 +413,20 @@ def animate_result(model, result, out: str | Path, *, speed: float = 1.0, fps: f
                    camera: str = "follow") -> Path:
     """Write the animation of ``result`` (a run of ``model``) to ``out`` (.html or .gif): the bodies
     at ``fps`` frames per second of playback, ``speed`` times real time."""
+    from ..analysis.deformation import shape_deformations
     from ..analysis.display_geometry import display_geometry
-    from ..analysis.poses import body_poses, frame_times
+    from ..analysis.poses import frame_states, frame_times, poses_at
     if Path(out).suffix.lower() not in SUFFIXES:
         raise SpecError(f"--out {out}: unsupported animation format {Path(out).suffix!r}; use {' or '.join(SUFFIXES)}")
     if camera not in ("follow", "fixed"):
         raise SpecError(f"--camera {camera!r}: use follow or fixed")
     if len(result) == 0:
         raise SpecError("the result has no samples to animate")
-    poses = body_poses(model, result, frame_times(result.time, fps, speed))
-    shapes = display_geometry(model.spec, result.metadata.get("parameters"))
-    scene = scene_data(shapes, poses, title=f"{model.name}", camera=camera, speed=speed, fps=fps)
+    t, X, U, p = frame_states(model, result, frame_times(result.time, fps, speed))
+    poses = poses_at(model, t, X, U, p)
+    shapes = display_geometry(model.spec, dict(zip(model.parameter_names, np.asarray(p, float).tolist())))
+    scene = scene_data(shapes, poses, title=f"{model.name}", camera=camera, speed=speed, fps=fps,
+                       deformations=shape_deformations(model, shapes, t, X, U, p))
     return write_animation(scene, out)
 
 
@@ -409,6 +434,7 @@ def animate_mode(model, motion, out: str | Path, *, playback_period: float = 2.0
     """Write the animation of a mode (:func:`rotorlab.analysis.mode_shapes.mode_motion`) to ``out``:
     one period of the mode, played in ``playback_period`` seconds, looped, fixed camera; the clock
     shows the time within the period."""
+    from ..analysis.deformation import shape_deformations
     from ..analysis.display_geometry import display_geometry
     if Path(out).suffix.lower() not in SUFFIXES:
         raise SpecError(f"--out {out}: unsupported animation format {Path(out).suffix!r}; use {' or '.join(SUFFIXES)}")
@@ -419,6 +445,6 @@ def animate_mode(model, motion, out: str | Path, *, playback_period: float = 2.0
     speed = motion.period / playback_period
     fps = (motion.time.size - 1) / playback_period
     shapes = display_geometry(model.spec, dict(zip(model.parameter_names, np.asarray(motion.p, float).tolist())))
-    scene = scene_data(shapes, motion.poses, title=title, camera="fixed", speed=speed,
-                       fps=fps)
+    scene = scene_data(shapes, motion.poses, title=title, camera="fixed", speed=speed, fps=fps,
+                       deformations=shape_deformations(model, shapes, motion.time, motion.X, motion.U, motion.p))
     return write_animation(scene, out)

@@ -130,3 +130,15 @@ def test_unknown_mode_number_is_one_line_naming_the_range(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
     code = run_cli(["modes", "spherical-double-pendulum", "--animate", "1"])           # no --out
     assert code == 2 and "--out" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("args", "named"), [(["--out", "MODE.avi"], ".avi"), (["--amplitude", "-1"], "--amplitude"),
+                                             (["--amplitude", "nan"], "--amplitude")])
+def test_bad_mode_animation_options_are_refused_before_any_work(tmp_path, capsys, args, named):
+    out = tmp_path / "mode.html"
+    out.write_text("the user's file", encoding="utf-8")
+    args = [a.replace("MODE", str(tmp_path / "mode")) for a in args]
+    code = run_cli(["modes", "spherical-double-pendulum", "--animate", "0", "--out", str(out), *args])
+    text = " ".join(capsys.readouterr().err.split())
+    assert code == 2 and text.startswith("error:") and text.count("error:") == 1 and named in text, text
+    assert out.read_text(encoding="utf-8") == "the user's file" and len(list(tmp_path.iterdir())) == 1

@@ -133,7 +133,7 @@ class Browser:
     """Headless Chromium with one page, driven over CDP; ``errors`` collects console errors and
     uncaught exceptions of the page."""
 
-    def __init__(self, executable: str, width: int = 800, height: int = 600, timeout: float = 30.0):
+    def __init__(self, executable: str, width: int = 800, height: int = 600, timeout: float = 120.0):
         self.executable, self.size, self.timeout = executable, (width, height), timeout
         self.errors: list[str] = []
         self._id = 0

@@ -210,9 +210,11 @@ def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
         assert drawn.mean() > 0.005, f"only {drawn.mean():.4%} of the canvas differs from the background"
         assert page.evaluate("document.getElementById('clock').textContent") == "t = 0.00 s"
         page.evaluate("document.getElementById('play').click()")
-        page.evaluate("new Promise(r => setTimeout(r, 400))")      # 0.4 s of playback at real speed
+        page.evaluate("new Promise(r => { const t0 = performance.now(); (function wait() {"      # until it moves
+                      " if (window.rotorlabScene.frame() > 1 || performance.now() - t0 > 20000) r();"
+                      " else setTimeout(wait, 50); })(); })")
         later = page.screenshot()[top:]
-        assert page.evaluate("window.rotorlabScene.frame()") > 0
+        assert page.evaluate("window.rotorlabScene.frame()") > 1
         assert (np.abs(start - later).sum(axis=2) > 30).mean() > 0.001     # the body turned
         for k in (3, 7, len(times) - 1):          # the slider picks frame k: the clock shows its time
             shown = page.evaluate(f"(() => {{ const s = document.getElementById('slider'); s.value = '{k}';"

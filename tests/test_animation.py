@@ -159,6 +159,16 @@ def test_mp4_frames_change_over_time_at_the_playback_rate(spin_file, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["spin.mp4"]       # no temporary file left
 
 
+def test_mp4_without_an_encoder_is_one_line_naming_the_extra(spin_file, tmp_path, capsys, monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)         # `import imageio_ffmpeg` fails
+    monkeypatch.setenv("PATH", str(tmp_path))                         # and no ffmpeg on PATH
+    code = run_cli(["animate", str(spin_file), "--out", str(tmp_path / "spin.mp4")])
+    text = " ".join(capsys.readouterr().err.split())
+    assert code == 2 and text.count("error:") == 1 and "rotorlab[video]" in text, text
+    assert list(tmp_path.iterdir()) == []
+
+
 @pytest.mark.parametrize("case", ["other-model", "corrupt", "missing", "suffix", "camera", "fps"])
 def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, capsys):
     src = spin_file

@@ -31,6 +31,9 @@ def animate(
         raise SpecError(f"--camera {camera!r}: use follow or fixed")
     check_finite(speed, "--speed", positive=True)
     check_finite(fps, "--fps", positive=True)
+    if out.suffix.lower() == ".mp4":
+        from ..plots.animation import ffmpeg_executable
+        ffmpeg_executable()                 # a missing encoder is said before any work
     if not result_file.exists():
         raise SpecError(f"{result_file}: no such result file")
     try:

@@ -166,6 +166,9 @@ def modes_cmd(vehicle: str = VEHICLE, at: Path | None = AT, allow: bool = ALLOW,
         if amplitude is not None:
             from .common import check_finite
             check_finite(amplitude, "--amplitude", positive=True)
+        if out.suffix.lower() == ".mp4":
+            from ..plots.animation import ffmpeg_executable
+            ffmpeg_executable()
     model, lin, how = _linear(vehicle, at, allow, set_)
     table = modes(lin, measure=measure)
     if animate is not None:

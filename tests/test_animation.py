@@ -230,7 +230,7 @@ def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
             shown = page.evaluate(f"(() => {{ const s = document.getElementById('slider'); s.value = '{k}';"
                                   "s.dispatchEvent(new Event('input')); "
                                   "return document.getElementById('clock').textContent; })()")
-            assert shown == f"t = {times[k]:.2f} s"
+            assert shown == f"t = {times[k]:.2f} s"                  # a 1 s run: 2 decimals
         assert page.errors == []
         page.evaluate("console.error('the check sees console errors')")      # the detector itself works
         page.evaluate("1")

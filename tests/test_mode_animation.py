@@ -88,6 +88,7 @@ def test_pendulum_mode_is_the_analytic_swing_drawn_through_the_joint_kinematics(
     scene = json.loads(re.search(r'<script id="scene-data" type="application/json">(.*?)</script>',
                                  out.read_text(encoding="utf-8"), re.S).group(1))
     assert np.allclose(scene["time"], t, atol=1e-6) and scene["speed"] == pytest.approx(t[-1] / 2)
+    assert scene["clock_digits"] == 2 + (t[-1] < 1.0)          # a hundredth of the period is shown
     assert np.allclose(np.asarray(scene["rot"]).reshape(-1, 2, 3, 3), motion.poses.rotations, atol=1e-6)
 
 

@@ -100,7 +100,15 @@ def scene_data(shapes: list[Shape], poses: BodyPoses, title: str = "", camera: s
             "time": np.round(poses.time, 6).tolist(),
             "pos": np.round(pos, 5).tolist(),
             "rot": np.round(poses.rotations.reshape(pos.shape[0], pos.shape[1], 9), 6).tolist(),
-            "extent": round(extent, 5)}
+            "extent": round(extent, 5), "clock_digits": clock_digits(poses.time)}
+
+
+def clock_digits(time) -> int:
+    """Decimals of the clock: 2, or more for a short span (a mode's period), so that one hundredth of
+    the span is shown (the clock of a 6 ms period counts in 0.1 ms)."""
+    time = np.asarray(time, float)
+    span = float(time[-1] - time[0]) if time.size > 1 else 0.0
+    return 2 if not span > 0 else int(min(9, max(2, np.ceil(-np.log10(span / 100.0) - 1e-9))))
 
 
 def _atomic_write(path: Path, write) -> Path:
@@ -202,7 +210,7 @@ def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
             ax.set_zlim(c[2] - ext, c[2] + ext)
         bodies.set_verts([v for v, _c, _a in _world_faces(scene, frame)])
         path_line.set_data_3d(trail[:frame + 1, 0], trail[:frame + 1, 1], trail[:frame + 1, 2])
-        title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.2f} s")
+        title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.{scene.get('clock_digits', 2)}f} s")
 
     def save(tmp: Path) -> None:
         writer = make_writer(playback_fps(scene))
@@ -368,7 +376,7 @@ _SCRIPT = r"""
       poly.proj.forEach(function (q, i) { if (i) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]); });
       ctx.closePath(); ctx.fill(); ctx.globalAlpha = 1; ctx.strokeStyle = "rgba(0,0,0,0.35)"; ctx.lineWidth = 0.5; ctx.stroke();
     });
-    clock.textContent = "t = " + S.time[frame].toFixed(2) + " s";
+    clock.textContent = "t = " + S.time[frame].toFixed(S.clock_digits || 2) + " s";
     slider.value = String(frame);
   }
   // playback by simulated time (speed x wall time), so that uneven frame spacing plays true to time
@@ -439,7 +447,8 @@ def animate_mode(model, motion, out: str | Path, *, playback_period: float = 2.0
     if Path(out).suffix.lower() not in SUFFIXES:
         raise SpecError(f"--out {out}: unsupported animation format {Path(out).suffix!r}; use {' or '.join(SUFFIXES)}")
     m = motion.mode
-    kind = (f"f = {m.damped_frequency / (2 * np.pi):.4g} Hz, ζ = {m.damping_ratio:.3g}" if m.pair
+    zeta = 0.0 if m.stability == "neutral" else m.damping_ratio
+    kind = (f"f = {m.damped_frequency / (2 * np.pi):.4g} Hz, ζ = {zeta:.3g}" if m.pair
             else f"real, λ = {m.eigenvalue.real:.4g} 1/s")
     title = f"{model.name} mode {motion.index}: {kind} (largest displacement {motion.displacement:.3g} m)"
     speed = motion.period / playback_period

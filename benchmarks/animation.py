@@ -56,12 +56,11 @@ def main() -> None:
             except SpecError as err:
                 frames[suffix] = ("n/a", str(err)[:40])
         t0 = time.perf_counter()
-        from rotorlab.analysis import modes
+        from rotorlab.analysis import TrimTarget, linearize, modes, trim
         from rotorlab.analysis.mode_shapes import mode_motion
-        from rotorlab.cli.linear import cli_linearize, operating_point
         from rotorlab.plots.animation import animate_mode
-        x0, u0, p, _how = operating_point(model, None)
-        lin = cli_linearize(model, x0, u0, p, False)
+        hover = trim(model, TrimTarget(), strict=True)
+        lin = linearize(model, hover.x, hover.u)
         table = modes(lin)
         linear_time = time.perf_counter() - t0
         index = next(k for k, m in enumerate(table) if m.pair)

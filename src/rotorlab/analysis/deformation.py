@@ -40,19 +40,50 @@ def _outputs_at(model, t, X, U, p) -> np.ndarray:
                          np.tile(np.asarray(p, float).reshape(-1, 1), (1, n)))).T.reshape(n, -1)
 
 
+def _beam_fields(body: FlexibleBodySpec, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """Φ(x) (len(xs), 3, n) and, with foreshortening, G(x) = ∫₀ˣ Φ'ᵀΦ' (len(xs), n, n) at the spans
+    ``xs``, from the modes of ``rotorlab.mbd.modal_integrals.plane_modes`` (the body's own basis, in
+    the order z modes then y modes), vectorized over xs."""
+    from numpy.polynomial import legendre as npleg
+
+    from ..mbd.modal_integrals import plane_modes
+    beam = body.beam
+    planes = [(pl, m) for pl in ("z", "y") if (m := plane_modes(beam, pl, body.name)) is not None]
+    n = sum(m.frequencies.size for _pl, m in planes)
+    phi = np.zeros((xs.size, 3, n))
+    G = np.zeros((xs.size, n, n)) if beam.foreshortening else None
+    s, w = npleg.leggauss(2 * beam.ritz_functions + 3)
+    nodes = np.outer(xs, 0.5 * (s + 1.0))                   # Gauss nodes of [0, x] for every x
+    weights = np.outer(xs, 0.5 * w)
+    col = 0
+    for pl, m in planes:
+        k = m.frequencies.size
+        phi[:, 2 if pl == "z" else 1, col:col + k] = m.shape(xs)
+        if G is not None:
+            d = m.slope(nodes.reshape(-1)).reshape(xs.size, s.size, k)
+            G[:, col:col + k, col:col + k] = np.einsum("xg,xgi,xgj->xij", weights, d, d)
+        col += k
+    return phi, G
+
+
+_FIELDS: dict = {}          # (beam description, spans) -> (Φ, G): identical arms or blades share one
+
+
 def _beam_deformation(body: FlexibleBodySpec, f: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    from ..mbd.modal_integrals import modal_integrals
-    data = modal_integrals(body.beam, body.name)
     L = float(body.beam.length)
 
     def deform(verts: np.ndarray) -> np.ndarray:
         verts = np.asarray(verts, float)
-        out = np.repeat(verts[None], f.shape[0], axis=0)
-        for j, v in enumerate(verts):
-            phi, _psi, G = data.shape_at(min(max(float(v[0]), 0.0), L))
-            out[:, j] += f @ np.asarray(phi).T
-            if body.beam.foreshortening:
-                out[:, j, 0] -= 0.5 * np.einsum("ni,ij,nj->n", f, np.asarray(G), f)
+        xs, where = np.unique(np.clip(verts[:, 0], 0.0, L), return_inverse=True)
+        key = (body.beam.model_dump_json(), xs.tobytes())
+        if key not in _FIELDS:
+            if len(_FIELDS) >= 64:
+                _FIELDS.pop(next(iter(_FIELDS)))
+            _FIELDS[key] = _beam_fields(body, xs)
+        phi, G = _FIELDS[key]
+        out = verts[None] + np.einsum("xan,tn->txa", phi, f)[:, where]
+        if G is not None:
+            out[:, :, 0] -= 0.5 * np.einsum("ti,xij,tj->tx", f, G, f)[:, where]
         return out
     return deform
 
@@ -83,8 +114,8 @@ def shape_deformations(model, shapes, t, X, U, p) -> dict[int, Callable[[np.ndar
     X = np.asarray(X, float)
     index = {n: k for k, n in enumerate(model.state_names)}
     flexible = {b.name: b for b in spec.bodies if isinstance(b, FlexibleBodySpec) and b.beam.flexible}
+    from ..mbd.modal_integrals import modal_integrals
     for name, body in flexible.items():
-        from ..mbd.modal_integrals import modal_integrals
         modes = modal_integrals(body.beam, name).mode_names
         cols = [index.get(f"{name}.{m}") for m in modes]
         if not modes or any(c is None for c in cols):

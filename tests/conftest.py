@@ -35,11 +35,10 @@ def rotor_demo():
 def chromium():
     """Headless Chromium for tests of the HTML pages (tests/browser.py): installed with apt-get when
     missing and possible (root), else the test is skipped with the reason."""
-    from browser import MISSING_REASON, find_chromium
-    path = find_chromium()
+    import browser
+    path = browser.find_chromium()
     if path is None:
-        import browser
-        pytest.skip(f"browser test not run: {browser.MISSING_REASON or MISSING_REASON}")
+        pytest.skip(f"browser test not run: {browser.MISSING_REASON}")
     return path
 
 

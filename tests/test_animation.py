@@ -237,6 +237,14 @@ def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
         assert page.errors == ["the check sees console errors"]
 
 
+def test_missing_chromium_without_root_is_a_skip_that_says_why(monkeypatch):
+    import browser
+    monkeypatch.setattr(browser, "_which", lambda: None)
+    monkeypatch.setattr(browser.os, "geteuid", lambda: 1000)
+    assert browser.find_chromium() is None
+    assert "needs root and apt-get" in browser.MISSING_REASON and "apt-get install -y chromium" in browser.MISSING_REASON
+
+
 def _with_geometry(tmp_path, geometry: str):
     """The free-rigid-body preset's file with a ``geometry`` section appended."""
     text = (Path(rotorlab.__file__).parent / "vehicles" / "free-rigid-body.yaml").read_text(encoding="utf-8")

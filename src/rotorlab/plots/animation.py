@@ -166,58 +166,91 @@ def playback_fps(scene: dict) -> float:
     return scene["fps"] if steps.size == 0 else min(scene["fps"], scene["speed"] / float(np.median(steps)))
 
 
+_AZIMUTH, _ELEVATION = -0.8, 0.45          # the camera of the HTML page when it opens [rad]
+_LIGHT = np.array([0.3, 0.5, 0.81])
+
+
+def _projector(target: np.ndarray, dist: float, size: float):
+    """Perspective projection of display points (..., 3) to pixels (x right, y up) and depth, for the
+    camera on a sphere of radius ``dist`` about ``target`` (the renderer of the HTML page)."""
+    ce, se, ca, sa = np.cos(_ELEVATION), np.sin(_ELEVATION), np.cos(_AZIMUTH), np.sin(_AZIMUTH)
+    eye = target + dist * np.array([ce * ca, ce * sa, se])
+    f = (target - eye) / np.linalg.norm(target - eye)
+    r = np.array([f[1], -f[0], 0.0])
+    r /= np.linalg.norm(r) or 1.0
+    u = np.cross(r, f)
+    scale = 0.9 * size
+
+    def project(P: np.ndarray) -> np.ndarray:
+        d = np.asarray(P, float) - eye
+        z = np.maximum(d @ f, 1e-6)
+        return np.stack([0.5 * size + scale * (d @ r) / z, 0.5 * size + scale * (d @ u) / z, z], axis=-1)
+    return project
+
+
+def _shade(color: str, light: float, alpha: float) -> tuple[float, float, float, float]:
+    from matplotlib.colors import to_rgb
+    return (*(light * np.asarray(to_rgb(color))), alpha)
+
+
 def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
-    """Draw every frame of ``scene`` with matplotlib's 3-D axes and save it through ``make_writer(fps)``
-    (one draw per frame: the axes, labels and artists are made once and updated)."""
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    """Draw every frame of ``scene`` and save it through ``make_writer(fps)``: the projection, shading
+    and depth order of the HTML page's renderer (camera at its opening view, following the vehicle
+    or framing the whole path), drawn as 2-D polygons (one draw per frame, artists made once)."""
+    from matplotlib.collections import PolyCollection
 
     from .figure_file import pyplot
     plt = pyplot(True)
     flip = np.array([1.0, -1.0, -1.0])
-    pos = np.asarray(scene["pos"]) * flip
-    trail = pos[:, scene["trail_body"]]
+    trail = np.asarray(scene["pos"])[:, scene["trail_body"]] * flip
     ext = scene["extent"]
-    fig = plt.figure(figsize=(5, 5))
-    ax = fig.add_subplot(projection="3d")
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x north [m]")
-    ax.set_ylabel("−y (west) [m]")
-    ax.set_zlabel("−z up [m]")
-    for k, col in enumerate(("r", "g", "b")):       # world (NED) axes x, y, z at the origin
-        e = np.zeros(3)
-        e[k] = 0.5 * ext
-        e *= flip
-        ax.plot([0, e[0]], [0, e[1]], [0, e[2]], color=col, lw=1.5)
-        ax.text(e[0], e[1], e[2], "xyz"[k], color=col)
-    polys = _world_faces(scene, 0)
-    bodies = Poly3DCollection([v for v, _c, _a in polys], facecolors=[c for _v, c, _a in polys], alpha=0.8,
-                              edgecolors="k", linewidths=0.3)
-    ax.add_collection3d(bodies)
-    (path_line,) = ax.plot(trail[:1, 0], trail[:1, 1], trail[:1, 2], color="C3", lw=1)
-    title = ax.set_title("", fontsize=9)
-    if scene["camera"] == "fixed":
-        lo, hi = trail.min(axis=0) - ext, trail.max(axis=0) + ext
-        half, mid = 0.5 * (hi - lo).max(), 0.5 * (hi + lo)
-        ax.set_xlim(mid[0] - half, mid[0] + half)
-        ax.set_ylim(mid[1] - half, mid[1] + half)
-        ax.set_zlim(mid[2] - half, mid[2] + half)
+    size = 5.0 * dpi                                   # pixels of the square frame
+    fig = plt.figure(figsize=(5, 5), dpi=dpi, facecolor="#f4f6f8")
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, size)
+    ax.set_ylim(0, size)
+    ax.set_axis_off()
+    lo, hi = trail.min(axis=0), trail.max(axis=0)
+    fixed_target, fixed_dist = 0.5 * (lo + hi), 3 * ext + 1.5 * float((hi - lo).max(initial=0.0))
+    bodies = PolyCollection([], edgecolors=(0, 0, 0, 0.35), linewidths=0.5, zorder=3)    # over axes and trail
+    ax.add_collection(bodies)
+    (path_line,) = ax.plot([], [], color="#c0392b", lw=1.2, zorder=2)
+    axes = [(ax.plot([], [], color=c, lw=1.5, zorder=1)[0], ax.text(0, 0, n, color=c, fontsize=9, zorder=1))
+            for n, c in (("x", "#d62728"), ("y", "#2ca02c"), ("z", "#1f77b4"))]
+    title = fig.text(0.02, 0.98, "", va="top", fontsize=9)
+    fig.text(0.02, 0.02, f"world axes at the origin: x north, y east, z down, {0.5 * ext:.3g} m long; "
+                         f"camera {scene['camera']}", fontsize=7, color="#555555")
+    digits = scene.get("clock_digits", 2)
 
     def draw(frame: int) -> None:
-        if scene["camera"] == "follow":
-            c = trail[frame]
-            ax.set_xlim(c[0] - ext, c[0] + ext)
-            ax.set_ylim(c[1] - ext, c[1] + ext)
-            ax.set_zlim(c[2] - ext, c[2] + ext)
-        bodies.set_verts([v for v, _c, _a in _world_faces(scene, frame)])
-        path_line.set_data_3d(trail[:frame + 1, 0], trail[:frame + 1, 1], trail[:frame + 1, 2])
-        title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.{scene.get('clock_digits', 2)}f} s")
+        project = _projector(trail[frame], 3 * ext, size) if scene["camera"] == "follow" else \
+            _projector(fixed_target, fixed_dist, size)
+        faces = []
+        for verts, color, alpha in _world_faces(scene, frame):
+            q = project(verts)
+            n = np.cross(verts[1] - verts[0], verts[2] - verts[0])
+            light = 0.55 + 0.45 * abs(float(n @ _LIGHT)) / (float(np.linalg.norm(n)) or 1.0)
+            faces.append((float(q[:, 2].mean()), q[:, :2], _shade(color, light, alpha)))
+        faces.sort(key=lambda item: -item[0])          # far to near: the painter's algorithm
+        bodies.set_verts([q for _d, q, _c in faces])
+        bodies.set_facecolor([c for _d, _q, c in faces])
+        tr = project(trail[:frame + 1])
+        path_line.set_data(tr[:, 0], tr[:, 1])
+        origin = project(np.zeros(3))
+        for k, (line, label) in enumerate(axes):
+            tip = np.zeros(3)
+            tip[k] = 0.5 * ext
+            q = project(tip * flip)
+            line.set_data([origin[0], q[0]], [origin[1], q[1]])
+            label.set_position((q[0] + 3, q[1] + 3))
+        title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.{digits}f} s")
 
     def save(tmp: Path) -> None:
         writer = make_writer(playback_fps(scene))
         with writer.saving(fig, str(tmp), dpi):
             for frame in range(len(scene["time"])):
                 draw(frame)
-                writer.grab_frame()
+                writer.grab_frame(facecolor=fig.get_facecolor())
 
     try:
         _atomic_write(out, save)
@@ -227,14 +260,14 @@ def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
 
 
 def write_gif(scene: dict, out: str | Path, dpi: int = 80) -> Path:
-    """An animated GIF of the scene (matplotlib 3-D axes, Pillow writer)."""
+    """An animated GIF of the scene (400×400 pixels at the default dpi; matplotlib, Pillow writer)."""
     from matplotlib import animation
     return _write_frames(scene, Path(out), lambda fps: animation.PillowWriter(fps=fps), dpi)
 
 
 def write_mp4(scene: dict, out: str | Path, dpi: int = 80) -> Path:
-    """An H.264 MP4 of the scene (matplotlib 3-D axes, ffmpeg of :func:`ffmpeg_executable`; 400×400
-    pixels at the default dpi, yuv420p so that common players open it)."""
+    """An H.264 MP4 of the scene (matplotlib, the ffmpeg of :func:`ffmpeg_executable`; 400×400 pixels
+    at the default dpi, yuv420p so that common players open it)."""
     import matplotlib
     from matplotlib import animation
     exe = ffmpeg_executable()

@@ -204,6 +204,19 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
         {"keep.html", *(["bad.nc"] if case == "corrupt" else [])})
 
 
+def _bending_page(tmp_path) -> Path:
+    """A page of one beam on a body at rest whose tip bends down by 0, 0.2, 0.4 m over three frames."""
+    from rotorlab.analysis.display_geometry import Shape
+    from rotorlab.analysis.poses import BodyPoses
+    from rotorlab.plots.animation import scene_data, write_html
+    beam = Shape("arm", "beam", (0.5, 0.0, 0.0), tuple(map(tuple, np.eye(3))), (1.0, 0.05, 0.05))
+    poses = BodyPoses(np.array([0.0, 0.5, 1.0]), ["arm"], np.zeros((3, 1, 3)), np.tile(np.eye(3), (3, 1, 1, 1)))
+
+    def bend(verts):
+        return np.array([verts + np.outer(verts[:, 0] ** 2, [0.0, 0.0, 0.4 * k]) for k in (0.0, 0.5, 1.0)])
+    return write_html(scene_data([beam], poses, camera="fixed", deformations={0: bend}), tmp_path / "bend.html")
+
+
 def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
     """The page in a real browser (CDP, tests/browser.py): no console errors; the canvas is drawn;
     pressing play moves the scene; the slider sets the time shown, to the frame's time."""
@@ -231,6 +244,13 @@ def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
                                   "s.dispatchEvent(new Event('input')); "
                                   "return document.getElementById('clock').textContent; })()")
             assert shown == f"t = {times[k]:.2f} s"                  # a 1 s run: 2 decimals
+        assert page.errors == []
+        # a mesh with vertices per frame (a bending beam on a body at rest): the page draws the frames
+        page.open(_bending_page(tmp_path), "#t=0")
+        still = page.screenshot()[top:]
+        page.evaluate("window.rotorlabScene.setFrame(2)")
+        bent = page.screenshot()[top:]
+        assert (np.abs(still - bent).sum(axis=2) > 30).mean() > 0.001
         assert page.errors == []
         page.evaluate("console.error('the check sees console errors')")      # the detector itself works
         page.evaluate("1")

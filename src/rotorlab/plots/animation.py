@@ -181,10 +181,17 @@ def _projector(target: np.ndarray, dist: float, size: float):
     u = np.cross(r, f)
     scale = 0.9 * size
 
+    near = 0.01 * dist
+
     def project(P: np.ndarray) -> np.ndarray:
+        """Pixels and depth; points behind the near plane (0.01 dist before the eye) are NaN."""
         d = np.asarray(P, float) - eye
-        z = np.maximum(d @ f, 1e-6)
-        return np.stack([0.5 * size + scale * (d @ r) / z, 0.5 * size + scale * (d @ u) / z, z], axis=-1)
+        z = d @ f
+        z = np.where(z > near, z, np.nan)
+        q = np.stack([0.5 * size + scale * (d @ r) / z, 0.5 * size + scale * (d @ u) / z, z], axis=-1)
+        far = np.abs(q[..., :2] - 0.5 * size).max(axis=-1) > 20 * size      # far outside the frame
+        q[far] = np.nan
+        return q
     return project
 
 
@@ -228,6 +235,8 @@ def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
         faces = []
         for verts, color, alpha in _world_faces(scene, frame):
             q = project(verts)
+            if not np.all(np.isfinite(q)):              # (partly) behind the camera: not drawn
+                continue
             n = np.cross(verts[1] - verts[0], verts[2] - verts[0])
             light = 0.55 + 0.45 * abs(float(n @ _LIGHT)) / (float(np.linalg.norm(n)) or 1.0)
             faces.append((float(q[:, 2].mean()), q[:, :2], _shade(color, light, alpha)))
@@ -241,8 +250,11 @@ def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
             tip = np.zeros(3)
             tip[k] = 0.5 * ext
             q = project(tip * flip)
-            line.set_data([origin[0], q[0]], [origin[1], q[1]])
-            label.set_position((q[0] + 3, q[1] + 3))
+            shown = bool(np.all(np.isfinite(origin)) and np.all(np.isfinite(q)))
+            line.set_data([origin[0], q[0]] if shown else [], [origin[1], q[1]] if shown else [])
+            label.set_visible(shown)
+            if shown:
+                label.set_position((q[0] + 3, q[1] + 3))
         title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.{digits}f} s")
 
     def save(tmp: Path) -> None:
@@ -352,10 +364,11 @@ _SCRIPT = r"""
     const scale = 0.9 * Math.min(canvas.width, canvas.height);
     return function (p) {
       const d = [p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]];
-      const z = Math.max(d[0] * f[0] + d[1] * f[1] + d[2] * f[2], 1e-6);
+      const zf = d[0] * f[0] + d[1] * f[1] + d[2] * f[2], z = Math.max(zf, 1e-6);
       const x = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
       const y = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
-      return [canvas.width / 2 + scale * x / z, canvas.height / 2 - scale * y / z, z];
+      // the 4th entry: in front of the near plane (points behind the camera are not drawn)
+      return [canvas.width / 2 + scale * x / z, canvas.height / 2 - scale * y / z, z, zf > 0.01 * dist];
     };
   }
   function world(mesh, k) {
@@ -373,6 +386,7 @@ _SCRIPT = r"""
   }
   function line(P, a, b, color, width) {
     const A = P(a), B = P(b);
+    if (!A[3] || !B[3]) return;
     ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
     ctx.moveTo(A[0], A[1]); ctx.lineTo(B[0], B[1]); ctx.stroke();
   }
@@ -383,10 +397,16 @@ _SCRIPT = r"""
     // the world (NED) axes at the origin: x north red, y east green, z down blue
     [[[L, 0, 0], "#d62728", "x"], [[0, L, 0], "#2ca02c", "y"], [[0, 0, L], "#1f77b4", "z"]].forEach(function (a) {
       const tip = disp(a[0]); line(P, o, tip, a[1], 2);
-      const q = P(tip); ctx.fillStyle = a[1]; ctx.font = "14px sans-serif"; ctx.fillText(a[2], q[0] + 3, q[1] - 3);
+      const q = P(tip); if (!q[3]) return; ctx.fillStyle = a[1]; ctx.font = "14px sans-serif"; ctx.fillText(a[2], q[0] + 3, q[1] - 3);
     });
     ctx.strokeStyle = "#c0392b"; ctx.lineWidth = 1.5; ctx.beginPath();
-    for (let k = 0; k <= frame; k++) { const q = P(trailAll[k]); if (k) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]); }
+    let pen = false;
+    for (let k = 0; k <= frame; k++) {
+      const q = P(trailAll[k]);
+      if (!q[3]) { pen = false; continue; }
+      if (pen) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]);
+      pen = true;
+    }
     ctx.stroke();
     const polys = [];
     S.meshes.forEach(function (m) {
@@ -399,6 +419,7 @@ _SCRIPT = r"""
         const nl = Math.hypot(nrm[0], nrm[1], nrm[2]) || 1;
         const light = 0.55 + 0.45 * Math.abs((0.3 * nrm[0] + 0.5 * nrm[1] + 0.81 * nrm[2]) / nl);
         const proj = pts.map(P);
+        if (!proj.every(function (q) { return q[3]; })) return;
         let depth = 0; proj.forEach(function (q) { depth += q[2]; });
         polys.push({ proj: proj, depth: depth / proj.length, color: shade(m.color, light), alpha: m.alpha });
       });

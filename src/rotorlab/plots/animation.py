@@ -18,8 +18,8 @@ from ..analysis.display_geometry import Shape
 from ..analysis.poses import BodyPoses
 from ..errors import SpecError
 
-__all__ = ["scene_data", "write_html", "write_gif", "write_mp4", "write_animation", "ffmpeg_executable", "animate_result",
-           "animate_mode", "SUFFIXES"]
+__all__ = ["scene_data", "html_page", "write_html", "write_gif", "write_mp4", "write_animation", "ffmpeg_executable",
+           "animate_result", "animate_mode", "SUFFIXES"]
 
 SUFFIXES = (".html", ".gif", ".mp4")
 _COLORS = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d"]
@@ -121,11 +121,17 @@ def _atomic_write(path: Path, write) -> Path:
     return path
 
 
-def write_html(scene: dict, out: str | Path) -> Path:
-    """One self-contained HTML file (data and renderer inline, no external resources)."""
+def html_page(scene: dict) -> str:
+    """The self-contained HTML page of ``scene`` as text (data and renderer inline, no external
+    resources), e.g. for an ``<iframe srcdoc>`` of a report."""
     data = json.dumps(scene, separators=(",", ":")).replace("</", "<\\/")
     title = (scene.get("title") or "rotorlab animation").replace("&", "&amp;").replace("<", "&lt;")
-    html = _HTML.replace("__TITLE__", title).replace("__DATA__", data).replace("__SCRIPT__", _SCRIPT)
+    return _HTML.replace("__TITLE__", title).replace("__DATA__", data).replace("__SCRIPT__", _SCRIPT)
+
+
+def write_html(scene: dict, out: str | Path) -> Path:
+    """One self-contained HTML file (:func:`html_page`), written atomically."""
+    html = html_page(scene)
     return _atomic_write(Path(out), lambda p: p.write_text(html, encoding="utf-8"))
 
 

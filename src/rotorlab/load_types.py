@@ -23,6 +23,7 @@ from .spec.coaxial_loads import RotorCoaxialLoadSpec
 from .spec.drivetrain import DrivetrainSpec
 from .spec.empennage import LiftingSurfaceLoadSpec
 from .spec.fuselage import FuselageAeroLoadSpec
+from .spec.propeller import PropellerLoadSpec
 from .spec.loads import BladeLiftLoadSpec, ForceLoadSpec, FuselageDragLoadSpec, TorqueLoadSpec
 from .spec.report_loads import ReportHelicopterLoadSpec
 from .spec.rotor_loads import RotorBladeLoadSpec, RotorDiscLoadSpec
@@ -64,6 +65,7 @@ LOAD_TYPES: dict[str, LoadType] = {
     "rotor_coaxial": LoadType(RotorCoaxialLoadSpec, "rotorlab.aero.coaxial_loads", "rotor_coaxial_load"),
     "fuselage_aero": LoadType(FuselageAeroLoadSpec, "rotorlab.aero.fuselage", "fuselage_aero_load"),
     "lifting_surface": LoadType(LiftingSurfaceLoadSpec, "rotorlab.aero.empennage", "lifting_surface_load"),
+    "propeller": LoadType(PropellerLoadSpec, "rotorlab.aero.propeller", "propeller_load", environment=False),
     "drivetrain": LoadType(DrivetrainSpec, "rotorlab.aero.drivetrain", "drivetrain_load"),
     "report_helicopter_loads": LoadType(ReportHelicopterLoadSpec, "rotorlab.aero.report_helicopter",
                                         "report_helicopter_load", environment=False),

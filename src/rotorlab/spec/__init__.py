@@ -17,6 +17,7 @@ from .joints import (
                      UniversalJointSpec,
 )
 from .loads import FuselageDragLoadSpec, LoadSpecBase, RotorWakeSpec, load_spec_types, register_load_spec
+from .propeller import PropellerLoadSpec  # noqa: F401  (registers propeller)
 from .report_loads import ReportHelicopterLoadSpec  # noqa: F401  (registers report_helicopter_loads)
 from .rotor import AirfoilSpec, RotorSpec
 from .rotor_loads import RotorBladeLoadSpec, RotorDiscLoadSpec

@@ -23,8 +23,8 @@ from .spec.coaxial_loads import RotorCoaxialLoadSpec
 from .spec.drivetrain import DrivetrainSpec
 from .spec.empennage import LiftingSurfaceLoadSpec
 from .spec.fuselage import FuselageAeroLoadSpec
-from .spec.propeller import PropellerLoadSpec
 from .spec.loads import BladeLiftLoadSpec, ForceLoadSpec, FuselageDragLoadSpec, TorqueLoadSpec
+from .spec.propeller import PropellerLoadSpec
 from .spec.report_loads import ReportHelicopterLoadSpec
 from .spec.rotor_loads import RotorBladeLoadSpec, RotorDiscLoadSpec
 

@@ -3,6 +3,8 @@ Monte Carlo draws are seeded."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -69,3 +71,55 @@ def test_batch_bad_input_is_a_clear_error(free_body):
         monte_carlo(free_body, 0.1, 3, {"masss": ("normal", 1, 0.1)}, compiled=False)
     with pytest.raises(SpecError, match="mass"):
         free_body.simulate_batch(0.1, parameters={"mass": [1.0, -1.0]}, compiled=False)
+
+
+def test_batch_events_stop_each_vehicle_as_its_single_run(free_body):
+    """Ground contact per vehicle: each vehicle's event time, event state and samples are bit for bit
+    those of its single run with the same event; free fall is quadratic in t, so RK4 and the step's
+    cubic Hermite interpolant are exact and the contact time is the closed form to 1e-9 s."""
+    from rotorlab.sim import Event
+    m = free_body
+    g = 9.80665
+    z0 = np.array([-10.0, -5.0, -20.0, -500.0])                     # the last one stays in the air
+    vz0 = np.array([0.0, -3.0, 1.0, 0.0])                           # NED: -3 m/s is climbing
+    X0 = np.array([m.make_state({"base.z": z, "base.vz": v}) for z, v in zip(z0, vz0)])   # at rest, no spin
+    events = [Event(state="base.z", value=0.0, direction=+1, name="ground"),
+              Event(state="base.z", value=-4.0, direction=+1, terminal=False, name="below 4 m")]
+    ds = m.simulate_batch(2.5, x0=X0, dt=0.01, output_dt=0.05, events=events, compiled=False)
+    hit = (-vz0 + np.sqrt(vz0 ** 2 - 2 * g * z0)) / g               # g t²/2 + vz0 t + z0 = 0
+    np.testing.assert_allclose(ds["event_time"].values[:3], hit[:3], rtol=0, atol=1e-9)
+    assert list(ds["event"].values) == ["ground", "ground", "ground", ""]
+    assert np.isnan(float(ds["event_time"][3])) and bool(ds["success"].all())
+    assert float(ds["stop_time"][3]) == pytest.approx(2.5)
+    recorded = json.loads(ds.attrs["metadata"])["events"]
+    for i in range(3):
+        single = m.simulate(2.5, x0=X0[i], dt=0.01, output_dt=0.05, events=events, compiled=False)
+        assert single.metadata["events"] == recorded[i]
+        assert [e["name"] for e in recorded[i]] == ["below 4 m", "ground"]
+        n = single.time.size - 1                                    # grid samples before the event
+        batch_states = np.column_stack([ds[name].values[i, :n] for name in m.state_names])
+        np.testing.assert_array_equal(batch_states, single.states[:n])
+        np.testing.assert_array_equal(ds["event_state"].values[i], single.states[-1])
+        assert single.time[-1] == float(ds["event_time"][i])
+        assert np.isnan(ds["base.z"].values[i, n:]).all()
+        assert abs(float(ds["event_state"].sel(state="base.z")[i])) < 1e-9
+
+
+def test_threaded_batches_equal_the_serial_loop(free_body):
+    """The CasADi VM's threads and the gcc OpenMP loop over the vehicles give the serial results
+    (the VM's threads bit for bit; compiled code against the VM to rounding)."""
+    from rotorlab.sim.compiled import compiler_available
+    m = free_body
+    rng = np.random.default_rng(11)
+    X0 = np.tile(m.default_state(), (3, 1))
+    X0[:, m.state_names.index("base.wx")] += rng.uniform(-1, 1, 3)
+    kw = {"x0": X0, "dt": 1e-2, "output_dt": 0.1, "parameters": {"mass": [1.0, 2.0, 3.0]}}
+    serial = m.simulate_batch(0.5, compiled=False, **kw)
+    thread = m.simulate_batch(0.5, compiled=False, parallelization="thread", **kw)
+    names = list(m.state_names)
+    np.testing.assert_array_equal(thread[names].to_array().values, serial[names].to_array().values)
+    if compiler_available() is None:
+        pytest.skip("no C compiler")
+    omp = m.simulate_batch(0.5, compiled=True, parallelization="openmp", threads=2, **kw)
+    assert json.loads(omp.attrs["metadata"])["threads"] == 2
+    np.testing.assert_allclose(omp[names].to_array().values, serial[names].to_array().values, rtol=0, atol=1e-12)

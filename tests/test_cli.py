@@ -84,7 +84,8 @@ def test_simulate_with_a_multi_column_input_table(tmp_path):
     (("simulate", "free-rigid-body", "--input", "x=1"), "unknown input"),
     (("simulate", "free-rigid-body", "--method", "euler"), "is not one of 'rk4', 'rk8', 'dop853', 'cvodes', 'adaptive'"),
     (("simulate", "free-rigid-body", "--out", "run.txt"), "use a .nc or .csv"),
-    (("simulate", "free-rigid-body", "--stop-when", "base.z=0"), "--stop-when needs --method dop853"),
+    (("simulate", "free-rigid-body", "--method", "cvodes", "--stop-when", "base.z=0"),
+     "--stop-when needs --method rk4, rk8 or dop853"),
     (("info", "broken.yaml"), "vehicle file broken.yaml: no such file"),
     (("plot", "missing.nc"), "result file missing.nc: no such file"),
 ])

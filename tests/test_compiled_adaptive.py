@@ -101,8 +101,8 @@ def test_bad_options_are_clear_errors(free_body):
     with pytest.raises(SpecError, match="constant inputs only"):
         rotorlab.load("flapping-rotor-demo").simulate(0.1, method="dop853", inputs={"theta_0": lambda t: 0.01 * t},
                                                       compiled=False)
-    with pytest.raises(SpecError, match="events need method='dop853'"):
-        free_body.simulate(0.1, method="rk4", events=Event(state="base.z"))
+    with pytest.raises(SpecError, match="events need method 'rk4', 'rk8' or 'dop853'"):
+        free_body.simulate(0.1, method="cvodes", events=Event(state="base.z"))
     with pytest.raises(SpecError, match="unknown state 'base.h'"):
         free_body.simulate(0.1, method="dop853", events=Event(state="base.h"), compiled=False)
     with pytest.raises(SpecError, match="scheme for method='cvodes'"):

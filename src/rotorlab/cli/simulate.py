@@ -73,7 +73,7 @@ def simulate(
     plot: Path | None = typer.Option(None, "--plot", help="Also save a plot (.png/.pdf/.svg)"),
     no_progress: bool = typer.Option(False, "--no-progress", help="Hide the progress bar"),
     event: list[str] = typer.Option([], "--stop-when", help="Stop when STATE crosses VALUE, STATE=VALUE "
-                                    "(repeatable; --method dop853), e.g. base.z=0 for ground contact"),
+                                    "(repeatable; --method rk4, rk8 or dop853), e.g. base.z=0 for ground contact"),
 ) -> None:
     """Simulate a vehicle and save the time histories."""
     check_finite(duration, "--duration", positive=True)
@@ -81,8 +81,8 @@ def simulate(
     check_finite(output_dt, "--output-dt", positive=True)
     check_finite(rtol, "--rtol", positive=True)
     check_finite(atol, "--atol", positive=True)
-    if event and method != "dop853":
-        raise ValueError(f"--stop-when needs --method dop853, got --method {method}")
+    if event and method not in ("rk4", "rk8", "dop853"):
+        raise ValueError(f"--stop-when needs --method rk4, rk8 or dop853, got --method {method}")
     check_outputs({"--out": (out, (".nc", ".csv")), "--plot": (plot, FIGURE_SUFFIXES)},
                   {"the vehicle file": vehicle, "--inputs": inputs_csv, "--wind": wind, "--at": at,
                    "--input": [v.partition("=")[2] for v in input_]})

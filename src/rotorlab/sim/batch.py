@@ -3,14 +3,21 @@ integrated together by one compiled loop (the model's fixed-step RK step mapped 
 
 The step is exactly the one of :func:`rotorlab.sim.simulate` (same graph, same arithmetic), so a
 vehicle of a batch follows the trajectory of its single run. A vehicle whose state becomes
-non-finite or leaves ``max_state`` is stopped and flagged; the others go on. The result is one
+non-finite or leaves ``max_state`` is stopped and flagged; a vehicle whose terminal event fires
+(ground contact, a state crossing a threshold: :class:`rotorlab.sim.Event`, located as in a single
+run on the step's cubic Hermite interpolant) stops there; the others go on. The result is one
 ``xarray.Dataset`` with dimensions ``vehicle`` and ``time``.
+
+``parallelization='openmp'`` compiles the map over the vehicles as an OpenMP loop (gcc
+``-fopenmp``): each step's vehicles are shared among ``threads`` threads; the per-vehicle arithmetic
+is unchanged, so the results are bit for bit those of the serial loop.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import time as _time
 from collections.abc import Mapping
 
@@ -19,13 +26,16 @@ import numpy as np
 
 from ..errors import DimensionError, SpecError
 from ..provenance import provenance
+from .evaluation import _Evaluator
 from .inputs import input_schedule
 from .runge_kutta import TABLEAUS, rk_step_function, stage_times
 
 __all__ = ["simulate_batch", "batch_chunk_function", "PARALLELIZATIONS"]
 
 PARALLELIZATIONS = ("serial", "openmp", "thread")
-_CHUNK_SAMPLES = 200_000          # steps x vehicles per native call (bounds the chunk's memory)
+# steps x vehicles per native call: bounds the chunk's memory and CasADi's time to build the
+# mapaccum of a wide map (which grows faster than linearly: N = 1000 x 200 steps took 9 s, x 5 0.15 s)
+_CHUNK_SAMPLES = 5_000
 _MAX_CHUNK = 2000                 # steps per native call
 
 
@@ -100,7 +110,7 @@ def _n_vehicles(n, x0, inputs, parameters) -> int:
 def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=None, n: int | None = None,
                    dt: float | None = None, method: str = "rk4", output_dt: float | None = None, t0: float = 0.0,
                    compiled: bool | None = None, max_state: float | None = None, parallelization: str = "serial",
-                   outputs: bool = False):
+                   threads: int | None = None, events=None, outputs: bool = False):
     """Simulate N vehicles of ``model`` for ``duration`` seconds; an ``xarray.Dataset`` (vehicle, time).
 
     x0 : None (the description's), a state (nx,) for all, an (N, nx) array, or a mapping state name ->
@@ -110,25 +120,34 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     inputs : anything :func:`rotorlab.sim.simulate` accepts (shared by all), an (N, nu) array of constants,
         or a list of N such schedules (one per vehicle).
     method : 'rk4' or 'rk8' (compiled fixed step, as ``simulate``).
-    parallelization : CasADi map over the batch: 'serial'; 'thread' or 'openmp' evaluate vehicles in
-        parallel where the backend supports it (the CasADi VM for 'thread'; gcc code runs serially).
+    parallelization : CasADi map over the batch: 'serial'; 'openmp' (gcc code: an OpenMP loop over the
+        vehicles of each step, ``threads`` threads, default all cores); 'thread' (the CasADi VM's threads,
+        ``compiled=False``; generated C runs it serially).
+    events : Event or list of Event, as ``simulate(..., events=)``: per vehicle, a terminal event stops
+        that vehicle at the event time (``stop_time``; its state there in ``event_state``); every
+        crossing is listed per vehicle in ``metadata['events']``.
     outputs : also evaluate the model's output channels for every vehicle (costs one mapped
         evaluation per sample).
 
     Variables: every state and ``input.<name>`` (vehicle, time); ``parameter.<name>`` (vehicle);
     ``success``, ``stop_time`` and ``message`` (vehicle): a diverged vehicle has success False, the
-    time of its last finite sample and NaN after it.
+    time of its last finite sample and NaN after it; with events also ``event`` (the terminal event's
+    name or ''), ``event_time`` (NaN without) and ``event_state`` (vehicle, state).
     """
     import xarray as xr
 
-    from .simulation import DEFAULT_MAX_STATE, _describe_blowup, _Evaluator
+    from .events import crossing_steps, resolve_events, step_events
+    from .simulation import DEFAULT_MAX_STATE, _describe_blowup
     if method not in TABLEAUS:
         raise SpecError(f"simulate_batch: method must be one of {', '.join(TABLEAUS)}, got {method!r}")
     if parallelization not in PARALLELIZATIONS:
         raise SpecError(f"parallelization must be one of {', '.join(PARALLELIZATIONS)}, got {parallelization!r}")
+    if threads is not None and not (isinstance(threads, int) and not isinstance(threads, bool) and threads >= 1):
+        raise SpecError(f"threads must be a positive whole number, got {threads!r}")
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise SpecError(f"duration must be a positive number of seconds, got {duration!r}")
     max_state = DEFAULT_MAX_STATE if max_state is None else float(max_state)
+    resolved = resolve_events(model, events)
     N = _n_vehicles(n, x0, inputs, parameters)
     if N < 1:
         raise SpecError(f"simulate_batch: need at least one vehicle, got {N}")
@@ -152,55 +171,75 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))
     h = duration / n_steps
     stride = 1 if output_dt is None else max(1, int(round(output_dt / h)))
+    keep_idx = np.arange(0, n_steps + 1, stride)
+    from ..limits import check_memory
+    check_memory(8.0 * keep_idx.size * N * (model.nx + model.nu), f"a batch of {N} vehicles with {keep_idx.size} "
+                 f"samples each", "use a larger output_dt, a shorter run or fewer vehicles")
     tn = t0 + h * np.arange(n_steps)
     cs = stage_times(method)
-    # inputs at every stage time of every step, per vehicle: (N, n_steps, nu * n_c)
-    if isinstance(inputs, np.ndarray) and inputs.ndim == 2:
-        if inputs.shape != (N, model.nu):
-            raise DimensionError(f"inputs must have shape (N, nu) = ({N}, {model.nu}), got {inputs.shape}")
-        schedules = [input_schedule(model, row) for row in inputs]
-    elif isinstance(inputs, (list, tuple)):
-        if len(inputs) != N:
-            raise DimensionError(f"inputs: a list of one schedule per vehicle needs {N} entries, got {len(inputs)}")
-        schedules = [input_schedule(model, v) for v in inputs]
-    else:
-        schedules = [input_schedule(model, inputs)] * N
-    U_steps = {}
-    for sch in dict.fromkeys(schedules):
-        U_steps[id(sch)] = np.concatenate([sch(tn + c * h) for c in cs], axis=1)
+    schedules = _schedules(model, inputs, N)
+    inputs_at = _stage_inputs(schedules, cs, h, model.nu)
 
     chunk = max(1, min(_MAX_CHUNK, _CHUNK_SAMPLES // N))   # independent of the run length: compiled once
     key = ("batch", method, N, chunk, parallelization)
     fn, native = model.compiled_function(key, lambda: batch_chunk_function(model, N, chunk, method, parallelization),
                                          compiled)
+    if parallelization == "openmp" and native:
+        _set_openmp_threads(threads)
     evaluate = _Evaluator(fn, {3: np.tile(P.reshape(-1), chunk), 4: h})
-    keep_idx = np.arange(0, n_steps + 1, stride)
     X_keep = np.full((keep_idx.size, N, model.nx), np.nan)
     X_keep[0] = X0
-    alive = np.ones(N, dtype=bool)
-    last_good = np.full(N, n_steps)                    # index of the last finite step per vehicle
+    alive = np.ones(N, dtype=bool)                     # still integrating
+    diverged = np.zeros(N, dtype=bool)
+    last_good = np.full(N, n_steps)                    # index of the last valid step per vehicle
+    stop_time = np.full(N, t0 + h * n_steps)
     messages = [""] * N
+    event_name = [""] * N
+    event_time = np.full(N, np.nan)
+    event_state = np.full((N, model.nx), np.nan)
+    fired: list[list[dict]] = [[] for _ in range(N)]
     x = X0.copy()
     buf = np.empty((chunk, N, model.nx))               # C order == column-major (nx, N chunk)
-    Ubuf = np.empty((chunk, N, U_steps[id(schedules[0])].shape[1]))
+    Ubuf = np.empty((chunk, N, model.nu * len(cs)))
     wall0 = _time.perf_counter()
     done = 0
     while done < n_steps:
         m = min(chunk, n_steps - done)
         sl = slice(done, done + m)
-        for i, sch in enumerate(schedules):
-            Ub = U_steps[id(sch)][sl]
-            Ubuf[:m, i] = Ub
-            Ubuf[m:, i] = Ub[-1]
+        inputs_at(tn[sl], Ubuf)
         tcol = np.concatenate([tn[sl], np.repeat(tn[done + m - 1], chunk - m)])
         active = (np.arange(chunk) < m).astype(float)[None, :]
         evaluate([x.T, tcol[None, :], Ubuf.reshape(chunk * N, -1).T, active], buf)
         Xc = buf[:m]
         bad = ~np.all(np.isfinite(Xc), axis=2) | np.any(np.abs(Xc) > max_state, axis=2)   # (m, N)
-        for i in np.flatnonzero(alive & bad.any(axis=0)):
-            k = int(np.flatnonzero(bad[:, i])[0])
+        first_bad = np.where(bad.any(axis=0), bad.argmax(axis=0), m)                     # (N,)
+        if resolved:
+            k_all = done + np.arange(m)
+            t_old, t_new = t0 + h * k_all, t0 + h * (k_all + 1)
+            Y_old = np.concatenate([x[None], Xc[:-1]])                                   # (m, N, nx)
+            hit = crossing_steps(resolved, np.repeat(t_old, N), np.repeat(t_new, N),
+                                 Y_old.reshape(m * N, -1), Xc.reshape(m * N, -1)).reshape(m, N)
+            hit &= np.arange(m)[:, None] < first_bad[None, :]
+            for i in np.flatnonzero(alive & hit.any(axis=0)):
+                n_ok = int(first_bad[i])
+                found, interp = step_events(model, resolved, t_old[:n_ok], t_new[:n_ok], Y_old[:n_ok, i],
+                                            Xc[:n_ok, i], schedules[i], P[i])
+                for te, k, name, terminal in found:
+                    fired[i].append({"name": name, "time": float(te), "terminal": terminal})
+                    if terminal:
+                        alive[i] = False
+                        last_good[i] = done + k
+                        stop_time[i] = te
+                        event_name[i], event_time[i] = name, te
+                        event_state[i] = model.normalize_state(interp(k, te))
+                        messages[i] = f"event {name!r} at t = {te:.9g} s"
+                        break
+        for i in np.flatnonzero(alive & (first_bad < m)):
+            k = int(first_bad[i])
             alive[i] = False
+            diverged[i] = True
             last_good[i] = done + k
+            stop_time[i] = t0 + h * (done + k)
             messages[i] = _describe_blowup(model, Xc[k, i], tn[done + k] + h, max_state)
         # store the kept samples (steps done+1 .. done+m), NaN after a vehicle's stop
         steps = np.arange(done + 1, done + m + 1)
@@ -219,7 +258,7 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     ds_vars = {}
     for k, name in enumerate(model.state_names):
         ds_vars[name] = (("vehicle", "time"), X_keep[:, :, k].T, {"units": model.state_units[k], "kind": "state"})
-    U_kept = np.stack([schedules[i](times) for i in range(N)])      # (N, T, nu)
+    U_kept = _kept_inputs(schedules, times, model.nu)                      # (N, T, nu)
     for k, name in enumerate(model.input_names):
         ds_vars[f"input.{name}"] = (("vehicle", "time"), U_kept[:, :, k], {"units": model.input_units[k], "kind": "input"})
     if outputs and model.output_names:
@@ -232,11 +271,91 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
             ds_vars[name] = (("vehicle", "time"), Y[:, :, k], {"units": model.output_units[k], "kind": "output"})
     for k, name in enumerate(model.parameter_names):
         ds_vars[f"parameter.{name}"] = ("vehicle", P[:, k], {"units": model.parameter_units[k], "kind": "parameter"})
-    ds_vars["success"] = ("vehicle", alive.copy())
-    ds_vars["stop_time"] = ("vehicle", t0 + h * last_good, {"units": "s"})
+    ds_vars["success"] = ("vehicle", ~diverged)
+    ds_vars["stop_time"] = ("vehicle", stop_time, {"units": "s"})
     ds_vars["message"] = ("vehicle", np.array(messages, dtype=object).astype(str))
-    ds = xr.Dataset(ds_vars, coords={"vehicle": np.arange(N), "time": ("time", times, {"units": "s"})})
+    coords = {"vehicle": np.arange(N), "time": ("time", times, {"units": "s"})}
+    if resolved:
+        ds_vars["event"] = ("vehicle", np.array(event_name, dtype=object).astype(str))
+        ds_vars["event_time"] = ("vehicle", event_time, {"units": "s"})
+        ds_vars["event_state"] = (("vehicle", "state"), event_state)
+        coords["state"] = list(model.state_names)
+    ds = xr.Dataset(ds_vars, coords=coords)
     meta = {**provenance(model), "method": method, "dt": h, "duration": float(duration), "t0": float(t0),
             "n_vehicles": N, "compiled": bool(native), "parallelization": parallelization, "wall_time_s": wall}
+    if parallelization == "openmp":
+        meta["threads"] = threads or os.cpu_count()
+    if resolved:
+        meta["events"] = fired
     ds.attrs["metadata"] = json.dumps(meta, sort_keys=True)
     return ds
+
+
+def _schedules(model, inputs, N: int) -> list:
+    """One input schedule per vehicle (the same object where all share one)."""
+    if isinstance(inputs, np.ndarray) and inputs.ndim == 2:
+        if inputs.shape != (N, model.nu):
+            raise DimensionError(f"inputs must have shape (N, nu) = ({N}, {model.nu}), got {inputs.shape}")
+        return [input_schedule(model, row) for row in inputs]
+    if isinstance(inputs, (list, tuple)):
+        if len(inputs) != N:
+            raise DimensionError(f"inputs: a list of one schedule per vehicle needs {N} entries, got {len(inputs)}")
+        return [input_schedule(model, v) for v in inputs]
+    return [input_schedule(model, inputs)] * N
+
+
+def _is_constant(schedule) -> bool:
+    return not (schedule.channels or schedule.whole)
+
+
+def _stage_inputs(schedules, cs, h: float, nu: int):
+    """fill(tn, Ubuf): the inputs at every stage time of the steps starting at ``tn``, per vehicle, into
+    Ubuf (chunk, N, nu n_c) (rows past len(tn) repeat the last step); constant schedules are filled
+    once, a shared schedule is evaluated once per chunk."""
+    N = len(schedules)
+    shared = all(s is schedules[0] for s in schedules)
+    const = np.array([_is_constant(s) for s in schedules])
+    U_const = np.array([np.tile(np.asarray(s.defaults, dtype=float), len(cs)) if c else np.zeros(nu * len(cs))
+                        for s, c in zip(schedules, const)]).reshape(N, -1)
+    varying = np.flatnonzero(~const)
+    state = {"filled": False}
+
+    def stage(s, tn):
+        return np.concatenate([s(tn + c * h) for c in cs], axis=1)
+
+    def fill(tn, Ubuf):
+        m = tn.size
+        if shared and not const[0]:
+            Ub = stage(schedules[0], tn)
+            Ubuf[:m] = Ub[:, None, :]
+            Ubuf[m:] = Ub[-1][None, None, :]
+            return
+        if not state["filled"]:
+            Ubuf[:] = U_const[None, :, :]
+            state["filled"] = True
+        for i in varying:
+            Ub = stage(schedules[i], tn)
+            Ubuf[:m, i] = Ub
+            Ubuf[m:, i] = Ub[-1]
+    return fill
+
+
+def _kept_inputs(schedules, times, nu: int) -> np.ndarray:
+    """(N, T, nu) inputs at the stored samples (a shared or constant schedule evaluated once)."""
+    N = len(schedules)
+    if all(s is schedules[0] for s in schedules):
+        return np.broadcast_to(schedules[0](times), (N, times.size, nu)).copy()
+    out = np.empty((N, times.size, nu))
+    for i, s in enumerate(schedules):
+        out[i] = np.asarray(s.defaults, dtype=float)[None, :] if _is_constant(s) else s(times)
+    return out
+
+
+def _set_openmp_threads(threads: int | None) -> None:
+    """omp_set_num_threads of the process's OpenMP runtime (libgomp, loaded by the compiled batch)."""
+    import ctypes
+    try:
+        gomp = ctypes.CDLL("libgomp.so.1")
+    except OSError:
+        return
+    gomp.omp_set_num_threads(int(threads or os.cpu_count() or 1))

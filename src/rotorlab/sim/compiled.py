@@ -243,6 +243,8 @@ def compile_function(fn: ca.Function, name: str | None = None, label: str | None
             os.chdir(cwd)
         source = Path(tmp, cfile).read_text()
     flags = [*optimisation_flags(len(source)), *_COMMON]
+    if "#pragma omp" in source:                    # a map(..., 'openmp'): its loop runs on OpenMP threads
+        flags.append("-fopenmp")
     digest = hashlib.sha256((source + " ".join(flags) + ca.__version__ + _cpu_identity()).encode()).hexdigest()[:16]
     folder = _usable_cache()
     if folder is None:

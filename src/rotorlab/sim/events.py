@@ -4,6 +4,12 @@ An event fires where g changes sign between two accepted steps in the chosen ``d
 time is the root of g along the step's continuous extension (Brent's method to a few ulps of t),
 so it is located to the accuracy of the interpolant, not of the output grid. A ``terminal`` event
 ends the run there; the state at the event is the last sample of the result.
+
+Continuous extensions: DOP853's own 7th-order one (``method='dop853'``); for the fixed-step
+schemes (``rk4``, ``rk8``, single runs and batches alike) the cubic Hermite interpolant of each
+step through x_n, x_{n+1} and the slopes ẋ(t_n, x_n, u(t_n)), ẋ(t_{n+1}, x_{n+1}, u(t_{n+1}))
+(E. Hairer, S. P. Nørsett, G. Wanner, *Solving ODEs I*, II.6: local error O(h⁴), as RK4's own;
+exact for motions cubic in t, e.g. free fall).
 """
 
 from __future__ import annotations
@@ -15,7 +21,7 @@ import numpy as np
 
 from ..errors import SpecError
 
-__all__ = ["Event", "resolve_events", "locate_events"]
+__all__ = ["Event", "resolve_events", "locate_events", "crossing_steps", "step_events"]
 
 
 @dataclass(frozen=True)
@@ -79,6 +85,36 @@ def _crossed(ga: np.ndarray, gb: np.ndarray, direction: int) -> np.ndarray:
     up = (ga < 0) & (gb >= 0)
     down = (ga > 0) & (gb <= 0)
     return up if direction > 0 else down if direction < 0 else up | down
+
+
+def crossing_steps(resolved, t_old, t_new, y_old, y_new) -> np.ndarray:
+    """(n_steps,) True where some event's g changes sign in the chosen direction over the step."""
+    hit = np.zeros(len(t_old), dtype=bool)
+    for _name, g, direction, _terminal in resolved:
+        hit |= _crossed(g(t_old, y_old), g(t_new, y_new), direction)
+    return hit
+
+
+def step_events(model, resolved, t_old, t_new, y_old, y_new, schedule, pvec):
+    """Crossings in fixed steps (arrays over steps), located on each step's cubic Hermite interpolant:
+    (the :func:`locate_events` records, interpolate(k, t)). The slopes are evaluated only for steps
+    with a crossing (the CasADi VM: the same numbers for a single run and a vehicle of a batch)."""
+    xdot = model.functions["xdot"]
+    slopes: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+    def interpolate(k, t):
+        if k not in slopes:
+            u = schedule(np.array([t_old[k], t_new[k]]))
+            slopes[k] = tuple(np.asarray(xdot(tk, yk, uk, pvec)).reshape(-1)
+                              for tk, yk, uk in ((t_old[k], y_old[k], u[0]), (t_new[k], y_new[k], u[1])))
+        fa, fb = slopes[k]
+        h = t_new[k] - t_old[k]
+        s = (float(t) - t_old[k]) / h
+        s2, s3 = s * s, s * s * s
+        return ((2 * s3 - 3 * s2 + 1) * y_old[k] + (s3 - 2 * s2 + s) * h * fa
+                + (3 * s2 - 2 * s3) * y_new[k] + (s3 - s2) * h * fb)
+
+    return locate_events(resolved, t_old, t_new, y_old, y_new, interpolate), interpolate
 
 
 def locate_events(resolved, t_old, t_new, y_old, y_new, interpolate) -> list[tuple[float, int, str, bool]]:

@@ -83,15 +83,17 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
     strict : bool
         Raise IntegrationError on divergence instead of returning the partial result.
     events : Event or list of Event, optional
-        ``method='dop853'`` only: zero crossings located on the continuous extension; a terminal
-        one ends the run with the event state as last sample; all are listed in
-        ``metadata['events']`` (name, time, terminal).
+        ``rk4``, ``rk8`` and ``dop853``: zero crossings located on a continuous extension of the
+        steps (DOP853's own; the cubic Hermite interpolant of each fixed step); a terminal one ends
+        the run with the event state as last sample; all are listed in ``metadata['events']``
+        (name, time, terminal).
     """
     duration = _seconds(duration, "duration")
     if method not in METHODS:
         raise SpecError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if events is not None and method != "dop853":
-        raise SpecError(f"events need method='dop853' (located on its continuous extension), got method={method!r}")
+    if events is not None and method not in (*TABLEAUS, "dop853"):
+        raise SpecError(f"events need method 'rk4', 'rk8' or 'dop853' (located on a continuous extension of "
+                        f"their steps), got method={method!r}")
     dt = _seconds(dt if dt is not None else model.spec.simulation.dt, "dt")
     if output_dt is not None:
         output_dt = _seconds(output_dt, "output_dt")
@@ -114,9 +116,10 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
     wall0 = _time.perf_counter()
 
     if method in TABLEAUS:
-        times, X, native, message, dt_used = _run_fixed_step(model, method, duration, dt, x0, schedule, pvec, t0,
-                                                             output_dt, compiled, progress, max_state)
-        settings = {"method": method, "dt": dt_used}
+        times, X, native, message, dt_used, fired = _run_fixed_step(model, method, duration, dt, x0, schedule, pvec,
+                                                                    t0, output_dt, compiled, progress, max_state,
+                                                                    events)
+        settings = {"method": method, "dt": dt_used, **({"events": fired} if events is not None else {})}
     elif method == "dop853":
         from .compiled_adaptive import run_dop853
         times, X, native, message, stats, fired = run_dop853(model, duration, output_dt or dt, x0, schedule, pvec,
@@ -191,7 +194,12 @@ def _check_run_memory(model, method: str, duration: float, dt: float, output_dt:
                  + f" ({n_steps:.3g} steps)", "shorten the run, or use a larger dt or output_dt")
 
 
-def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_dt, compiled, progress, max_state):
+def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_dt, compiled, progress, max_state,
+                    events=None):
+    from .events import resolve_events, step_events
+    resolved = resolve_events(model, events)
+    fired: list[dict] = []
+    event_state = None
     n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))
     h = duration / n_steps
     stride = 1
@@ -224,6 +232,20 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
             active[0, :m] = 1.0
         Xc = evaluate([x, *cols, active], X_out[1 + done:1 + done + chunk])[:m]
         bad = _check(Xc, max_state)
+        if resolved:
+            n_ok = m if bad is None else bad
+            k_all = done + np.arange(n_ok)
+            y_old = np.vstack([x[None, :], Xc[:n_ok - 1]]) if n_ok else Xc[:0]
+            found, interp = step_events(model, resolved, t0 + h * k_all, t0 + h * (k_all + 1), y_old, Xc[:n_ok],
+                                        schedule, pvec)
+            for te, k, name, terminal in found:
+                fired.append({"name": name, "time": float(te), "terminal": terminal})
+                if terminal:
+                    event_state = (float(te), interp(k, te))
+                    done += k
+                    break
+            if event_state is not None:
+                break
         if bad is not None:
             message = _describe_blowup(model, Xc[bad], tn[done + bad] + h, max_state)
             done += bad
@@ -237,7 +259,11 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
     X = X_out[:1 + done]                           # x0 and the states kept (up to a blow-up)
     times = t0 + h * np.arange(X.shape[0])
     keep = np.arange(0, X.shape[0], stride)
-    return times[keep], X[keep], native, message, h
+    times, X = times[keep], X[keep]
+    if event_state is not None and event_state[0] > times[-1]:      # the run ends at its terminal event
+        times = np.append(times, event_state[0])
+        X = np.vstack([X, model.normalize_state(event_state[1])[None, :]])
+    return times, X, native, message, h, fired
 
 
 def _run_adaptive(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, compiled, progress, scheme,

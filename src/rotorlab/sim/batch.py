@@ -27,7 +27,7 @@ import numpy as np
 from ..errors import DimensionError, SpecError
 from ..provenance import provenance
 from .evaluation import _Evaluator
-from .inputs import input_schedule
+from .inputs import InputSchedule, input_schedule
 from .runge_kutta import TABLEAUS, rk_step_function, stage_times
 
 __all__ = ["simulate_batch", "batch_chunk_function", "PARALLELIZATIONS"]
@@ -40,10 +40,21 @@ _MAX_CHUNK = 2000                 # steps per native call
 
 
 def batch_chunk_function(model, n_vehicles: int, n_steps: int, scheme: str = "rk4",
-                         parallelization: str = "serial") -> ca.Function:
-    """chunk(X[nx x N], t[1 x n], U[(nu n_c) x (N n)], P[np x N], h, active[1 x n]) -> X[nx x (N n)]:
+                         parallelization: str = "serial", groups: int = 1) -> ca.Function:
+    """chunk(X[nx x N], t[1 x n], U[(nu n_c) x (N n)], P[np x (N n)], h, active[1 x n]) -> X[nx x (N n)]:
     ``n`` steps of N vehicles (steps with ``active`` 0 hold the state); column k N + i is vehicle i
-    after step k."""
+    after step k.
+
+    ``groups`` G > 1 (with 'openmp'): the vehicles are split into G groups of N/G, each group's
+    whole chunk of steps is one iteration of an OpenMP loop (one parallel region per native call,
+    not per step: threads meet once per chunk, which keeps a loaded machine's descheduled thread
+    from stalling every step). Columns are then group-major: j (N/G) n + k (N/G) + i."""
+    if groups > 1:
+        if n_vehicles % groups:
+            raise ValueError(f"{n_vehicles} vehicles do not split into {groups} groups")
+        inner = batch_chunk_function(model, n_vehicles // groups, n_steps, scheme, "serial")
+        # t, h and active are shared by the groups (reduce_in: not repeated)
+        return inner.map(f"{scheme}_batch{n_vehicles}_chunk{n_steps}_omp{groups}", "openmp", groups, [1, 4, 5], [])
     step = rk_step_function(model, scheme)
     nc = len(stage_times(scheme))
     X = ca.MX.sym("X", model.nx, n_vehicles)
@@ -180,13 +191,26 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     schedules = _schedules(model, inputs, N)
     inputs_at = _stage_inputs(schedules, cs, h, model.nu)
 
-    chunk = max(1, min(_MAX_CHUNK, _CHUNK_SAMPLES // N))   # independent of the run length: compiled once
-    key = ("batch", method, N, chunk, parallelization)
-    fn, native = model.compiled_function(key, lambda: batch_chunk_function(model, N, chunk, method, parallelization),
-                                         compiled)
-    if parallelization == "openmp" and native:
-        _set_openmp_threads(threads)
-    evaluate = _Evaluator(fn, {3: np.tile(P.reshape(-1), chunk), 4: h})
+    # OpenMP: G groups of vehicles (G = threads), the batch padded with copies of its last vehicle
+    G = (threads or os.cpu_count() or 1) if parallelization == "openmp" and compiled is not False else 1
+    G = max(1, min(G, N))
+    if G == 1 and parallelization == "openmp":
+        parallelization = "serial"                     # one thread: the serial loop (no OpenMP region per step)
+    Np = -(-N // G) * G
+    chunk = max(1, min(_MAX_CHUNK, _CHUNK_SAMPLES // Np))  # independent of the run length: compiled once
+    key = ("batch", method, Np, chunk, parallelization, G)
+    fn, native = model.compiled_function(
+        key, lambda: batch_chunk_function(model, Np, chunk, method, "serial" if G > 1 else parallelization, G),
+        compiled)
+    if G > 1 and not native:                           # no compiler: the VM runs the groups serially
+        parallelization = "serial"
+    if G > 1:
+        _set_openmp_threads(G)
+    pad = np.arange(Np) % N if Np == N else np.minimum(np.arange(Np), N - 1)
+    Pp = P[pad]
+    ng = Np // G
+    evaluate = _Evaluator(fn, {3: np.concatenate([np.tile(Pp[j * ng:(j + 1) * ng].reshape(-1), chunk)
+                                                  for j in range(G)]), 4: h})
     X_keep = np.full((keep_idx.size, N, model.nx), np.nan)
     X_keep[0] = X0
     alive = np.ones(N, dtype=bool)                     # still integrating
@@ -198,25 +222,34 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     event_time = np.full(N, np.nan)
     event_state = np.full((N, model.nx), np.nan)
     fired: list[list[dict]] = [[] for _ in range(N)]
-    x = X0.copy()
-    buf = np.empty((chunk, N, model.nx))               # C order == column-major (nx, N chunk)
-    Ubuf = np.empty((chunk, N, model.nu * len(cs)))
+    x = X0[pad].copy()
+    # native layout (G, chunk, N/G, ·) in C order == CasADi's group-major columns; (chunk, Np, ·) views
+    buf_g = np.empty((G, chunk, ng, model.nx))
+    Ubuf_g = np.empty((G, chunk, ng, model.nu * len(cs)))
+    Ubuf = np.empty((chunk, Np, model.nu * len(cs)))
     wall0 = _time.perf_counter()
     done = 0
     while done < n_steps:
         m = min(chunk, n_steps - done)
         sl = slice(done, done + m)
-        inputs_at(tn[sl], Ubuf)
+        inputs_at(tn[sl], Ubuf[:, :N])
+        if Np > N:
+            Ubuf[:, N:] = Ubuf[:, N - 1:N]
         tcol = np.concatenate([tn[sl], np.repeat(tn[done + m - 1], chunk - m)])
         active = (np.arange(chunk) < m).astype(float)[None, :]
-        evaluate([x.T, tcol[None, :], Ubuf.reshape(chunk * N, -1).T, active], buf)
-        Xc = buf[:m]
-        bad = ~np.all(np.isfinite(Xc), axis=2) | np.any(np.abs(Xc) > max_state, axis=2)   # (m, N)
+        if G > 1:
+            Ubuf_g[:] = Ubuf.reshape(chunk, G, ng, -1).transpose(1, 0, 2, 3)
+            evaluate([x.T, tcol[None, :], Ubuf_g.reshape(G * chunk * ng, Ubuf_g.shape[-1]).T, active], buf_g)
+            Xc = buf_g.transpose(1, 0, 2, 3).reshape(chunk, Np, model.nx)[:m, :N]
+        else:
+            evaluate([x.T, tcol[None, :], Ubuf.reshape(chunk * N, -1).T, active], buf_g)
+            Xc = buf_g[0, :m]
+        bad = ~np.all(np.abs(Xc) <= max_state, axis=2)     # (m, N): beyond max_state, inf or NaN
         first_bad = np.where(bad.any(axis=0), bad.argmax(axis=0), m)                     # (N,)
         if resolved:
             k_all = done + np.arange(m)
             t_old, t_new = t0 + h * k_all, t0 + h * (k_all + 1)
-            Y_old = np.concatenate([x[None], Xc[:-1]])                                   # (m, N, nx)
+            Y_old = np.concatenate([x[None, :N], Xc[:-1]])                                   # (m, N, nx)
             hit = crossing_steps(resolved, np.repeat(t_old, N), np.repeat(t_new, N),
                                  Y_old.reshape(m * N, -1), Xc.reshape(m * N, -1)).reshape(m, N)
             hit &= np.arange(m)[:, None] < first_bad[None, :]
@@ -250,8 +283,9 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
             for i in np.flatnonzero(~alive):
                 block[steps[sel] > last_good[i], i] = np.nan
             X_keep[rows] = block
-        x = Xc[-1].copy()
-        x[~alive] = X0[~alive]                          # stopped vehicles: harmless values, discarded
+        x[:N] = Xc[-1]
+        x[:N][~alive] = X0[~alive]                      # stopped vehicles: harmless values, discarded
+        x[N:] = x[N - 1]
         done += m
     wall = _time.perf_counter() - wall0
     times = t0 + h * keep_idx
@@ -284,7 +318,7 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     meta = {**provenance(model), "method": method, "dt": h, "duration": float(duration), "t0": float(t0),
             "n_vehicles": N, "compiled": bool(native), "parallelization": parallelization, "wall_time_s": wall}
     if parallelization == "openmp":
-        meta["threads"] = threads or os.cpu_count()
+        meta["threads"] = G
     if resolved:
         meta["events"] = fired
     ds.attrs["metadata"] = json.dumps(meta, sort_keys=True)
@@ -296,7 +330,10 @@ def _schedules(model, inputs, N: int) -> list:
     if isinstance(inputs, np.ndarray) and inputs.ndim == 2:
         if inputs.shape != (N, model.nu):
             raise DimensionError(f"inputs must have shape (N, nu) = ({N}, {model.nu}), got {inputs.shape}")
-        return [input_schedule(model, row) for row in inputs]
+        rows = np.array(inputs, dtype=float)
+        if not np.all(np.isfinite(rows)):
+            raise SpecError("inputs: the (N, nu) array of constant inputs holds non-finite values")
+        return [InputSchedule(model.input_names, row, {}) for row in rows]   # constant: defaults only
     if isinstance(inputs, (list, tuple)):
         if len(inputs) != N:
             raise DimensionError(f"inputs: a list of one schedule per vehicle needs {N} entries, got {len(inputs)}")

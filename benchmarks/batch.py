@@ -157,7 +157,7 @@ def main() -> int:
     dt = 0.002
     steps = {1: 500, 100: 500, 1000: 250, 10000: 50}           # per N: long enough to time, short enough
     if args.quick:
-        steps = {1: 20, 100: 20}
+        steps = {1: 100, 100: 100}
     cores = os.cpu_count()
     print(f"x-quadrotor batches, RK4 dt = {dt * 1e3:g} ms, constant motor speeds near hover; {cores} cores, "
           f"load average {os.getloadavg()[0]:.1f} at the start")
@@ -179,21 +179,22 @@ def main() -> int:
         t0 = time.perf_counter()
         _rotorlab_run(model, X0, U, dt, dt)                    # graph and gcc (cached on disk afterwards)
         first = time.perf_counter() - t0
-        _, serial = timed(lambda: _rotorlab_run(model, X0, U, dur, dt), args.repeat)
+        _, serial = timed(lambda X0=X0, U=U, dur=dur: _rotorlab_run(model, X0, U, dur, dt), args.repeat)
         rate = n * steps[n] / serial
         table.add("rotorlab serial: drone-steps/s", f"{rate:.3g}")
         table.add("rotorlab serial: first call (build + gcc)", f"{first:.1f} s")
         best = rate
         if cores and cores > 1:
             _rotorlab_run(model, X0, U, dt, dt, "openmp", 2)
-            _, omp = timed(lambda: _rotorlab_run(model, X0, U, dur, dt, "openmp", 2), args.repeat)
+            _, omp = timed(lambda X0=X0, U=U, dur=dur: _rotorlab_run(model, X0, U, dur, dt, "openmp", 2),
+                           args.repeat)
             rate_omp = n * steps[n] / omp
             best = max(best, rate_omp)
             table.add("rotorlab OpenMP 2 threads: drone-steps/s", f"{rate_omp:.3g}")
         if reason is None:
             rp_steps = max(2, steps[n] // (10 if n >= 1000 else 5))
             _rotorpy_run(model, X0, U, 2 * dt, dt)             # warm-up
-            _, rp = timed(lambda: _rotorpy_run(model, X0, U, rp_steps * dt, dt), args.repeat)
+            _, rp = timed(lambda X0=X0, U=U, k=rp_steps: _rotorpy_run(model, X0, U, k * dt, dt), args.repeat)
             rp_rate = n * rp_steps / rp
             table.add("RotorPy batched (torch): drone-steps/s", f"{rp_rate:.3g}")
             ratio = best / rp_rate

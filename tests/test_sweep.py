@@ -113,6 +113,29 @@ def test_sweep_equals_direct_loop_serially_in_a_process_pool_and_on_a_local_dask
     assert runs["serial"]["amplitude:pivot.angle"].attrs["units"] == "rad"
 
 
+def test_batched_tasks_give_the_numbers_of_one_simulation_per_point(pendulum, monkeypatch):
+    """A task's points run as one batch (rk4): the same metrics bit for bit as one ``simulate`` per
+    point (``chunk_size=1``), a diverging point (c < 0) failing alone with the same message; a task
+    shorter than the batch is padded (one compiled batch size)."""
+    grid = {"f": [0.4, 0.9, 1.3], "c": [0.15, -50.0]}
+    scenario = Simulate(duration=1.5, compiled=False)
+    single = rotorlab.sweep(pendulum, grid, scenario, METRICS, "serial", chunk_size=1, progress=False)
+    sizes = []
+    run_batch = Simulate.run_batch
+
+    def counted(self, model, points, size=None):
+        outcomes = run_batch(self, model, points, size)
+        sizes.append((len(points), size))
+        return outcomes
+    monkeypatch.setattr(Simulate, "run_batch", counted)
+    batched = rotorlab.sweep(pendulum, grid, scenario, METRICS, "serial", chunk_size=4, progress=False)
+    assert sizes == [(4, 4), (2, 4)]
+    for name in (*METRICS, "status", "error"):
+        np.testing.assert_array_equal(batched[name].values, single[name].values, err_msg=name)
+    assert (batched["status"].values[:, 0] == "ok").all() and (batched["status"].values[:, 1] == "failed").all()
+    assert "diverged" in batched["error"].values[0, 1]
+
+
 # ----------------------------------------------------------------------------- physics across the grid
 def test_small_angle_period_follows_the_physical_pendulum_formula_across_joint_positions(pendulum):
     """Unshaken, undamped: T = 2π sqrt(I_O / (m g d)) (1 + θ0²/16), I_O = I_cm + m d², for every hinge

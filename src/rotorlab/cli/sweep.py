@@ -53,7 +53,8 @@ def sweep(
     workers: int | None = typer.Option(None, "--workers", min=1, help="Processes of the local pool (default: cores)"),
     serial: bool = typer.Option(False, "--serial", help="Run every point in this process"),
     scheduler: str | None = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://host:8786"),
-    chunk_size: int = typer.Option(1, "--chunk-size", min=1, help="Points per task"),
+    chunk_size: int | None = typer.Option(None, "--chunk-size", min=1, help="Points per task (default: batches of "
+                                          "up to 64 simulations per task for rk4/rk8, else 1)"),
     restart: bool = typer.Option(False, "--restart", help="Ignore an existing --out file and start over"),
     no_progress: bool = typer.Option(False, "--no-progress", help="Hide the progress bar"),
     as_json: bool = typer.Option(False, "--json", help="Machine-readable summary"),

@@ -341,8 +341,11 @@ def _schedules(model, inputs, N: int) -> list:
     return [input_schedule(model, inputs)] * N
 
 
-def _is_constant(schedule) -> bool:
-    return not (schedule.channels or schedule.whole)
+def _constant_value(schedule) -> np.ndarray | None:
+    """The input vector of a schedule that holds numbers only, else None."""
+    if schedule.whole is not None or not all(isinstance(v, float) for v in schedule.channels.values()):
+        return None
+    return schedule(np.zeros(1))[0] if schedule.channels else np.asarray(schedule.defaults, dtype=float)
 
 
 def _stage_inputs(schedules, cs, h: float, nu: int):
@@ -351,9 +354,12 @@ def _stage_inputs(schedules, cs, h: float, nu: int):
     once, a shared schedule is evaluated once per chunk."""
     N = len(schedules)
     shared = all(s is schedules[0] for s in schedules)
-    const = np.array([_is_constant(s) for s in schedules])
-    U_const = np.array([np.tile(np.asarray(s.defaults, dtype=float), len(cs)) if c else np.zeros(nu * len(cs))
-                        for s, c in zip(schedules, const)]).reshape(N, -1)
+    values = [None] * N if shared else [_constant_value(s) for s in schedules]
+    const = np.array([v is not None for v in values]) if not shared else np.zeros(N, dtype=bool)
+    if shared and _constant_value(schedules[0]) is not None:
+        values, const = [_constant_value(schedules[0])] * N, np.ones(N, dtype=bool)
+    U_const = np.array([np.tile(v, len(cs)) if v is not None else np.zeros(nu * len(cs))
+                        for v in values]).reshape(N, -1)
     varying = np.flatnonzero(~const)
     state = {"filled": False}
 
@@ -384,7 +390,8 @@ def _kept_inputs(schedules, times, nu: int) -> np.ndarray:
         return np.broadcast_to(schedules[0](times), (N, times.size, nu)).copy()
     out = np.empty((N, times.size, nu))
     for i, s in enumerate(schedules):
-        out[i] = np.asarray(s.defaults, dtype=float)[None, :] if _is_constant(s) else s(times)
+        value = _constant_value(s)
+        out[i] = value[None, :] if value is not None else s(times)
     return out
 
 

@@ -68,6 +68,8 @@ from .tasks import _MODELS, _error_text, _run_task, _Task
 
 __all__ = ["sweep"]
 
+_MAX_BATCH = 64           # points per batched task by default (a checkpoint saves whole tasks)
+
 
 # ------------------------------------------------------------------------------------ progress
 class _Progress:
@@ -106,7 +108,7 @@ class _Progress:
 # ------------------------------------------------------------------------------------ sweep
 def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric, executor=None, *,
           out: Union[str, Path, None] = None, resume: bool = True, progress: bool = True,
-          workers: int | None = None, chunk_size: int = 1, warm_up: bool = True,
+          workers: int | None = None, chunk_size: int | None = None, warm_up: bool = True,
           checkpoint_interval: float = 5.0):
     """Evaluate ``metric(scenario(model, point))`` at every point of a full-factorial grid.
 
@@ -135,8 +137,12 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
         points are kept and only the others computed. ``resume=False`` starts over and replaces it.
     progress : bool
         A progress bar on stderr (rich).
-    chunk_size : int
-        Points per task (larger amortises the per-task cost of Dask for very short points).
+    chunk_size : int, optional
+        Points per task (larger amortises the per-task cost of Dask for very short points). A
+        scenario that can run its points as one batch (``Simulate`` with ``rk4``/``rk8``) runs each
+        task's points through :func:`rotorlab.sim.batch.simulate_batch` (the same numbers as one
+        ``simulate`` per point); default None: for such a scenario about two tasks per worker, at
+        most 64 points each; else 1. ``chunk_size=1`` runs every point on its own.
     warm_up : bool
         Run the first pending point in this process before dispatching (compiles once; see module
         docstring).
@@ -180,8 +186,9 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
     clash = sorted({e.name for e in metrics} & (set(axes) | set(_RESERVED)))
     if clash:
         raise SpecError(f"metric names {', '.join(clash)} clash with grid axes or {', '.join(_RESERVED)}")
-    if int(chunk_size) < 1:
+    if chunk_size is not None and int(chunk_size) < 1:
         raise SpecError(f"chunk_size must be at least 1, got {chunk_size!r}")
+    batchable = bool(getattr(scenario, "batchable", False)) and callable(getattr(scenario, "run_batch", None))
     serial = isinstance(executor, str) and executor == "serial"
     if serial and workers is not None:
         raise SpecError("workers applies to the default process pool, not to executor='serial'")
@@ -244,9 +251,15 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
                 raise
         state["executor"] = runner.description
     bar = _Progress(progress, len(pending))
+    if chunk_size is None:
+        capacity = 1 if runner is None else runner.capacity
+        chunk_size = max(1, min(_MAX_BATCH, math.ceil(len(pending) / (2 * capacity)))) if batchable else 1
+    chunk_size = int(chunk_size)
+    batch = chunk_size if batchable and chunk_size > 1 else 0
 
     def make_task(flats):
-        return _Task(model.spec_hash, spec_json, scenario, metrics, kinds_t, tuple(point_of(k) for k in flats))
+        return _Task(model.spec_hash, spec_json, scenario, metrics, kinds_t, tuple(point_of(k) for k in flats),
+                     batch)
 
     try:
         if serial:
@@ -257,7 +270,8 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
             if warm_up:
                 # the first point in this process: the native code is compiled once (and cached on disk)
                 # before any worker starts; the bar starts after the default pool has forked its workers
-                take(_run_task(make_task([queue.popleft()])), bar)
+                first = [queue.popleft() for _ in range(min(chunk_size if batch else 1, len(queue)))]
+                take(_run_task(make_task(first)), bar)
             with deferred_interrupt() as check_interrupt:
                 _dispatch(runner, queue, chunk_size, make_task, take, bar, check_interrupt)
         complete = True

@@ -9,7 +9,10 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from ..errors import RotorlabWarning, SpecError
+from ..sim.inputs import input_schedule
 from .points import SweepPoint, _check_names, _check_not_swept, _json_default
 
 __all__ = ["SCENARIOS", "Simulate", "Trim", "as_scenario"]
@@ -89,6 +92,43 @@ class Simulate:
             return model.simulate(self.duration or model.spec.simulation.duration, dt=self.dt, x0=x0,
                                   inputs=u or None, p=p or None, method=self.method, output_dt=self.output_dt,
                                   compiled=self.compiled, rtol=self.rtol, atol=self.atol)
+
+    @property
+    def batchable(self) -> bool:
+        """Points of this scenario can run together as one batch (fixed-step methods)."""
+        return self.method in ("rk4", "rk8")
+
+    def run_batch(self, model, points: Sequence[SweepPoint], size: int | None = None) -> list:
+        """The outcomes of ``points`` from one :func:`rotorlab.sim.batch.simulate_batch` call: per point
+        the ``Result`` its own ``simulate`` call gives (the same states bit for bit; the batch is
+        padded to ``size`` vehicles with copies of the last point, so every task of a sweep uses one
+        compiled batch)."""
+        from ..sim.simulation import _make_result
+        from ..workspace import parameter_vector
+        n = len(points)
+        size = max(int(size or n), n)
+        rows = [*range(n), *([n - 1] * (size - n))]
+        X0 = np.array([model.make_state({**model.spec.simulation.initial_state, **self.initial, **points[i].states})
+                       for i in rows])
+        P = np.array([parameter_vector(model, {**self.parameters, **points[i].parameters} or None) for i in rows])
+        inputs = [({**self.inputs, **points[i].inputs} or None) for i in rows]
+        duration = self.duration or model.spec.simulation.duration
+        ds = model.simulate_batch(duration, x0=X0, inputs=inputs, parameters=P, dt=self.dt, method=self.method,
+                                  output_dt=self.output_dt, compiled=self.compiled)
+        meta = json.loads(ds.attrs["metadata"])
+        times = ds["time"].values
+        states = np.stack([ds[name].values for name in model.state_names], axis=-1)       # (N, T, nx)
+        stop = ds["stop_time"].values
+        out = []
+        for i in range(n):
+            message = str(ds["message"].values[i])
+            keep = times <= stop[i] + 1e-12 * max(1.0, abs(stop[i])) if message else slice(None)
+            t_i, X_i = times[keep], states[i][keep]
+            schedule = input_schedule(model, inputs[i])
+            U_i = schedule(t_i) if t_i.size else np.zeros((0, model.nu))
+            out.append(_make_result(model, t_i, X_i, U_i, P[i], {"method": self.method, "dt": meta["dt"]}, schedule,
+                                    meta["compiled"], message, meta["wall_time_s"] / size, duration, 0.0))
+        return out
 
 
 @dataclass(frozen=True)

@@ -46,6 +46,7 @@ class _Task:
     metrics: tuple[_MetricEntry, ...]
     kinds: tuple[tuple[str, str], ...]              # (axis name, parameter|input|state)
     points: tuple[tuple[int, tuple[int, ...], tuple[float, ...]], ...]   # (flat index, index, values)
+    batch: int = 0                                   # > 0: run the points as one batch of this many vehicles
 
 
 def _error_text(err: BaseException) -> str:
@@ -62,12 +63,15 @@ def _make_point(kinds, index, values) -> SweepPoint:
     return SweepPoint(tuple(index), named, groups["parameter"], groups["input"], groups["state"])
 
 
-def _evaluate(model, scenario, metrics, kinds, index, values) -> tuple[str, str, dict[str, float], float]:
-    """(status, error, metric values, wall time [s]) of one point; exceptions become a failed point."""
-    t0 = time.perf_counter()
+def _evaluate(model, scenario, metrics, kinds, index, values, outcome=None,
+              wall: float = 0.0) -> tuple[str, str, dict[str, float], float]:
+    """(status, error, metric values, wall time [s]) of one point; exceptions become a failed point.
+    ``outcome``: the point's outcome already computed (a vehicle of a batch, ``wall`` its share)."""
+    t0 = time.perf_counter() - wall
     point = _make_point(kinds, index, values)
     try:
-        outcome = scenario(model, point)
+        if outcome is None:
+            outcome = scenario(model, point)
         success = getattr(outcome, "success", None)
         if success is not None and not bool(success):
             message = str(getattr(outcome, "message", "") or "the scenario reported failure")
@@ -90,5 +94,16 @@ def _evaluate(model, scenario, metrics, kinds, index, values) -> tuple[str, str,
 def _run_task(task: _Task) -> list[tuple[int, str, str, dict[str, float], float]]:
     """Worker entry point: evaluate a chunk of points."""
     model = worker_model(task.spec_hash, task.spec_json)
+    if task.batch and len(task.points) > 1:
+        t0 = time.perf_counter()
+        try:
+            outcomes = task.scenario.run_batch(model, [_make_point(task.kinds, index, values)
+                                                       for _flat, index, values in task.points], task.batch)
+        except Exception:                # noqa: BLE001 - e.g. one point's bad value: each point on its own
+            outcomes = None
+        if outcomes is not None:
+            wall = (time.perf_counter() - t0) / len(task.points)
+            return [(flat, *_evaluate(model, task.scenario, task.metrics, task.kinds, index, values, outcome, wall))
+                    for (flat, index, values), outcome in zip(task.points, outcomes)]
     return [(flat, *_evaluate(model, task.scenario, task.metrics, task.kinds, index, values))
             for flat, index, values in task.points]

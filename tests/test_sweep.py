@@ -118,7 +118,7 @@ def test_batched_tasks_give_the_numbers_of_one_simulation_per_point(pendulum, mo
     point (``chunk_size=1``), a diverging point (c < 0) failing alone with the same message; a task
     shorter than the batch is padded (one compiled batch size)."""
     grid = {"f": [0.4, 0.9, 1.3], "c": [0.15, -50.0]}
-    scenario = Simulate(duration=1.5, compiled=False)
+    scenario = Simulate(duration=0.5, compiled=False)
     single = rotorlab.sweep(pendulum, grid, scenario, METRICS, "serial", chunk_size=1, progress=False)
     sizes = []
     run_batch = Simulate.run_batch

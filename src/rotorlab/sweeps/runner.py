@@ -253,7 +253,9 @@ def sweep(model_or_preset, grid: Mapping[str, Sequence[float]], scenario, metric
     bar = _Progress(progress, len(pending))
     if chunk_size is None:
         capacity = 1 if runner is None else runner.capacity
-        chunk_size = max(1, min(_MAX_BATCH, math.ceil(len(pending) / (2 * capacity)))) if batchable else 1
+        # a power of two: few distinct batch sizes (each is compiled once) over sweeps and resumed runs
+        chunk_size = min(_MAX_BATCH, 1 << max(0, math.ceil(len(pending) / (2 * capacity)) - 1).bit_length()) \
+            if batchable else 1
     chunk_size = int(chunk_size)
     batch = chunk_size if batchable and chunk_size > 1 else 0
 

@@ -15,7 +15,8 @@ z-up (world and body FLU), rotorlab NED/FRD; the states are mapped by the 180° 
 Printed: drone-steps per second (vehicles x steps / warm wall time) at N = 1, 100, 1000, 10000 for
 rotorlab (serial loop and the OpenMP loop on 2 threads) and RotorPy (torch's default threads), the
 ratio at N = 1000 against the target ≥ 10x, the first-call cost (graph + gcc) of each rotorlab
-batch size, the largest difference between the two simulators' final states on one case (the runs
+batch size, RotorPy's vehicle setup (its per-drone parameter tensors; outside its timing, while
+rotorlab's timing is whole ``simulate_batch`` calls with their setup and result Dataset), the largest difference between the two simulators' final states on one case (the runs
 are comparable), and the flapping-rotor-demo batch with 1 and 2 threads.
 """
 
@@ -133,9 +134,11 @@ def _rotorpy_vehicle(model, X0, U):
     return vehicle, state, control
 
 
-def _rotorpy_run(model, X0, U, duration, dt):
-    vehicle, state, control = _rotorpy_vehicle(model, X0, U)
-    idxs = list(range(X0.shape[0]))
+def _rotorpy_run(model, X0, U, duration, dt, setup=None):
+    """RotorPy's step loop; ``setup`` (vehicle, state, control) made beforehand keeps its cost (the
+    per-drone parameter tensors) out of the timing."""
+    vehicle, state, control = setup or _rotorpy_vehicle(model, X0, U)
+    idxs = np.arange(X0.shape[0])                  # as rotorpy.simulate.simulate_batch passes them
     for _ in range(int(round(duration / dt))):
         state = vehicle.step(state, control, dt, idxs)
     return state
@@ -152,12 +155,15 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="N = 1, 100 and short runs (smoke run)")
     parser.add_argument("--repeat", type=int, default=2, help="timed runs per case; the best counts")
+    parser.add_argument("--sizes", type=int, nargs="+", help="batch sizes N (default 1 100 1000 10000)")
+    parser.add_argument("--steps", type=float, default=1.0, help="scale the number of steps per N (e.g. 0.2)")
     args = parser.parse_args()
-    sizes = [1, 100] if args.quick else [1, 100, 1000, 10000]
+    sizes = args.sizes or ([1, 100] if args.quick else [1, 100, 1000, 10000])
     dt = 0.002
     steps = {1: 500, 100: 500, 1000: 250, 10000: 50}           # per N: long enough to time, short enough
     if args.quick:
         steps = {1: 100, 100: 100}
+    steps = {n: max(4, int(steps.get(n, max(10, 250_000 // n)) * args.steps)) for n in sizes}
     cores = os.cpu_count()
     print(f"x-quadrotor batches, RK4 dt = {dt * 1e3:g} ms, constant motor speeds near hover; {cores} cores, "
           f"load average {os.getloadavg()[0]:.1f} at the start")
@@ -193,10 +199,15 @@ def main() -> int:
             table.add("rotorlab OpenMP 2 threads: drone-steps/s", f"{rate_omp:.3g}")
         if reason is None:
             rp_steps = max(2, steps[n] // (10 if n >= 1000 else 5))
-            _rotorpy_run(model, X0, U, 2 * dt, dt)             # warm-up
-            _, rp = timed(lambda X0=X0, U=U, k=rp_steps: _rotorpy_run(model, X0, U, k * dt, dt), args.repeat)
+            t0 = time.perf_counter()
+            setup = _rotorpy_vehicle(model, X0, U)
+            rp_setup = time.perf_counter() - t0
+            _rotorpy_run(model, X0, U, 2 * dt, dt, setup)      # warm-up
+            _, rp = timed(lambda X0=X0, U=U, k=rp_steps, su=setup: _rotorpy_run(model, X0, U, k * dt, dt, su),
+                          args.repeat)
             rp_rate = n * rp_steps / rp
             table.add("RotorPy batched (torch): drone-steps/s", f"{rp_rate:.3g}")
+            table.add("RotorPy: vehicle setup (not timed above)", f"{rp_setup:.2f} s")
             ratio = best / rp_rate
             if n == 1000:
                 ratio_1000 = ratio

@@ -17,7 +17,9 @@ rotorlab (serial loop and the OpenMP loop on 2 threads) and RotorPy (torch's def
 ratio at N = 1000 against the target ≥ 10x, the first-call cost (graph + gcc) of each rotorlab
 batch size, RotorPy's vehicle setup (its per-drone parameter tensors; outside its timing, while
 rotorlab's timing is whole ``simulate_batch`` calls with their setup and result Dataset), the largest difference between the two simulators' final states on one case (the runs
-are comparable), and the flapping-rotor-demo batch with 1 and 2 threads.
+are comparable), also with torch's default dtype set to float64 (RotorPy assembles its state
+derivative in ``torch.zeros(...)`` tensors of the default dtype, float32), and the
+flapping-rotor-demo batch with 1 and 2 threads.
 """
 
 from __future__ import annotations
@@ -221,12 +223,21 @@ def main() -> int:
         ours = _rotorlab_final(model, _rotorlab_run(model, X0, U, dur, dt))
         theirs = _rotorpy_final(_rotorpy_run(model, X0, U, dur, dt))
         table.section(f"same case on both: N = {n}, {dur:g} s, final states (z-up frames)")
+        import torch
+        default = torch.get_default_dtype()
+        torch.set_default_dtype(torch.float64)     # RotorPy builds its state derivative with torch.zeros(...)
+        try:
+            theirs64 = _rotorpy_final(_rotorpy_run(model, X0, U, dur, dt))
+        finally:
+            torch.set_default_dtype(default)
         for label, sl, unit in (("position", slice(0, 3), "m"), ("velocity", slice(3, 6), "m/s"),
                                 ("quaternion", slice(6, 10), ""), ("body rates", slice(10, 13), "rad/s")):
             diff = np.abs(ours[:, sl] - theirs[:, sl]).max()
+            diff64 = np.abs(ours[:, sl] - theirs64[:, sl]).max()
             spread = np.abs(ours[:, sl]).max()
             table.add(f"max |rotorlab - RotorPy| {label}", f"{diff:.2e} {unit}".strip(),
                       f"of |value| <= {spread:.3g}")
+            table.add("  the same, RotorPy with float64 default dtype", f"{diff64:.2e} {unit}".strip())
     # flapping-rotor-demo: scaling of the OpenMP batch with threads
     import rotorlab
     demo = rotorlab.load("flapping-rotor-demo")

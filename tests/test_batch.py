@@ -123,3 +123,19 @@ def test_threaded_batches_equal_the_serial_loop(free_body):
     omp = m.simulate_batch(0.5, compiled=True, parallelization="openmp", threads=2, **kw)
     assert json.loads(omp.attrs["metadata"])["threads"] == 2
     np.testing.assert_allclose(omp[names].to_array().values, serial[names].to_array().values, rtol=0, atol=1e-12)
+
+
+def test_fixed_step_event_time_converges_at_fourth_order(free_body):
+    """A body spinning at ω = 3 rad/s about its principal y axis has q_w = cos(ω t / 2): q_w crosses 0
+    at t = π/3. RK4 with the steps' Hermite interpolant locates it with an error falling 16x per
+    halving of the step (order 4) and ends the run there."""
+    from rotorlab.sim import Event
+    x0 = free_body.make_state({"base.wy": 3.0})
+    errors = []
+    for dt in (0.02, 0.01):
+        r = free_body.simulate(1.5, x0=x0, dt=dt, compiled=False,
+                               events=Event(state="base.qw", value=0.0, direction=-1))
+        te = r.metadata["events"][0]["time"]
+        errors.append(abs(te - np.pi / 3))
+        assert r.time[-1] == te and abs(r["base.qw"][-1]) < 1e-12
+    assert errors[0] < 1e-8 and 12 < errors[0] / errors[1] < 20

@@ -29,10 +29,10 @@ parameters:
   - {name: k_f, value: 2.3e-8, unit: N/(rad/s)^2, description: "Rotor thrust coefficient (Foerster 2015, via RotorPy k_eta)"}
   - {name: k_m, value: 7.8e-10, unit: N m/(rad/s)^2, description: "Rotor drag-torque coefficient (RotorPy k_m)"}
 inputs:
-  - {name: w1, default: 1788.2451, unit: rad/s, description: "Motor speed, rotor 1 front-left (clockwise from above)"}
-  - {name: w2, default: 1788.2451, unit: rad/s, description: "Motor speed, rotor 2 front-right (counterclockwise)"}
-  - {name: w3, default: 1788.2451, unit: rad/s, description: "Motor speed, rotor 3 rear-right (clockwise)"}
-  - {name: w4, default: 1788.2451, unit: rad/s, description: "Motor speed, rotor 4 rear-left (counterclockwise)"}
+  - {name: w1, default: 1788.2451, unit: rad/s, bounds: [0.0, 2500.0], description: "Motor speed, rotor 1 front-left (clockwise from above)"}
+  - {name: w2, default: 1788.2451, unit: rad/s, bounds: [0.0, 2500.0], description: "Motor speed, rotor 2 front-right (counterclockwise)"}
+  - {name: w3, default: 1788.2451, unit: rad/s, bounds: [0.0, 2500.0], description: "Motor speed, rotor 3 rear-right (clockwise)"}
+  - {name: w4, default: 1788.2451, unit: rad/s, bounds: [0.0, 2500.0], description: "Motor speed, rotor 4 rear-left (counterclockwise)"}
 bodies:
   - name: frame
     mass: mass

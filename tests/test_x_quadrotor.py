@@ -60,6 +60,22 @@ def test_differential_speeds_give_the_rigid_body_accelerations(quad):
     assert out["rotor4.torque"] == pytest.approx(Q[3], rel=1e-12)
 
 
+def test_a_propeller_off_the_centre_of_mass_pushes_and_twists():
+    """One propeller at r = (0.1, 0, 0) m with the default axis (-z, up): T = k_f ω² up, the moment
+    r × F = (0, 0.1 T, 0) (nose up), the drag torque -spin k_m ω² about -z, i.e. +k_m ω² about z."""
+    doc = {"name": "one-prop", "gravity": 0.0, "bodies": [{"name": "b", "mass": 2.0, "inertia": [1.0, 2.0, 2.5]}],
+           "joints": [{"name": "base", "type": "free", "parent": "world", "child": "b"}],
+           "loads": [{"type": "propeller", "name": "r", "body": "b", "point": [0.1, 0, 0], "speed": 1000.0,
+                      "thrust_coefficient": 1e-6, "torque_coefficient": 2e-8, "spin": 1}]}
+    model = rotorlab.build_model(spec_from_dict(doc))
+    xdot = dict(zip(model.state_names, model.state_derivative(0.0, model.default_state())))
+    T, Q = 1e-6 * 1000.0 ** 2, 2e-8 * 1000.0 ** 2
+    assert xdot["base.vz"] == pytest.approx(-T / 2.0, rel=1e-12)
+    assert xdot["base.wy"] == pytest.approx(0.1 * T / 2.0, rel=1e-12)
+    assert xdot["base.wz"] == pytest.approx(Q / 2.5, rel=1e-12)
+    assert xdot["base.wx"] == 0.0
+
+
 def test_propeller_bad_coefficient_is_a_clear_error():
     doc = {"name": "bad", "bodies": [{"name": "b", "mass": 1.0, "inertia": [1, 1, 1]}],
            "joints": [{"name": "base", "type": "free", "parent": "world", "child": "b"}],

@@ -26,7 +26,8 @@ class PropellerLoadSpec(LoadSpecBase):
     type: Literal["propeller"]
     body: str
     point: Union[str, Vec3] = Field(description="Hub: named point or coordinates in body axes [m]")
-    axis: Axis = Field("-z", description="Thrust direction in body axes (default -z: up in FRD axes)")
+    axis: Axis = Field(default_factory=lambda: [0.0, 0.0, -1.0],
+                       description="Thrust direction in body axes (default -z: up in FRD axes)")
     speed: Scalar = Field(description="Rotor speed ω [rad/s] (an input, a parameter or a number)")
     thrust_coefficient: Scalar = Field(description="k_f [N/(rad/s)^2], > 0")
     torque_coefficient: Scalar = Field(0.0, description="k_m [N m/(rad/s)^2], >= 0")

@@ -31,6 +31,17 @@ def rotor_demo():
     return rotorlab.load("flapping-rotor-demo")
 
 
+@pytest.fixture(scope="session")
+def chromium():
+    """Headless Chromium for tests of the HTML pages (tests/browser.py): installed with apt-get when
+    missing and possible (root), else the test is skipped with the reason."""
+    import browser
+    path = browser.find_chromium()
+    if path is None:
+        pytest.skip(f"browser test not run: {browser.MISSING_REASON}")
+    return path
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261213)

@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 PRESET ?= flapping-rotor-demo
 OUT    ?= out
 
-.PHONY: run test docs lint bench bench-intermeshing intermeshing mutations browser clean
+.PHONY: run test docs lint bench bench-batch bench-intermeshing intermeshing mutations browser clean
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "rotorlab needs Python >= 3.11, found " + sys.version.split()[0])'
@@ -56,6 +56,13 @@ intermeshing: $(STAMP)
 
 bench-intermeshing: $(STAMP)
 	$(PY) benchmarks/intermeshing.py
+
+# rotorlab's batches against RotorPy's batched simulator: a CPU build of torch first (PyPI's Linux
+# wheel carries CUDA, several GB), then RotorPy with its torch extras (the `peers` extra)
+bench-batch: $(STAMP)
+	$(PY) -m pip install --quiet torch --index-url https://download.pytorch.org/whl/cpu
+	$(PY) -m pip install --quiet -e ".[peers]"
+	$(PY) benchmarks/batch.py
 
 clean:
 	rm -rf $(OUT) site .pytest_cache .ruff_cache .rotorlab_cache

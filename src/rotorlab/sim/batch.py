@@ -174,8 +174,8 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     X0 = model.normalize_state(X0)
     P = _batch_matrix(parameters, N, model.parameter_names, model.workspace.p, "parameters")
     if parameters is not None:
-        for row in P:
-            model.parameters(row)                      # mass-property checks, per vehicle
+        for row in np.unique(P, axis=0):
+            model.parameters(row)                      # mass-property checks, per distinct vehicle
     dt = float(dt if dt is not None else model.spec.simulation.dt)
     if not (math.isfinite(dt) and dt > 0):
         raise SpecError(f"dt must be a positive number of seconds, got {dt!r}")
@@ -358,8 +358,8 @@ def _stage_inputs(schedules, cs, h: float, nu: int):
     const = np.array([v is not None for v in values]) if not shared else np.zeros(N, dtype=bool)
     if shared and _constant_value(schedules[0]) is not None:
         values, const = [_constant_value(schedules[0])] * N, np.ones(N, dtype=bool)
-    U_const = np.array([np.tile(v, len(cs)) if v is not None else np.zeros(nu * len(cs))
-                        for v in values]).reshape(N, -1)
+    V = np.array([v if v is not None else np.zeros(nu) for v in values], dtype=float).reshape(N, nu)
+    U_const = np.tile(V, (1, len(cs)))                 # [u; u; ...] per vehicle, one block per stage
     varying = np.flatnonzero(~const)
     state = {"filled": False}
 

@@ -162,7 +162,7 @@ def main() -> int:
     args = parser.parse_args()
     sizes = args.sizes or ([1, 100] if args.quick else [1, 100, 1000, 10000])
     dt = 0.002
-    steps = {1: 500, 100: 500, 1000: 250, 10000: 50}           # per N: long enough to time, short enough
+    steps = {1: 500, 100: 500, 1000: 500, 10000: 250}          # per N: the setup of a call amortised
     if args.quick:
         steps = {1: 100, 100: 100}
     steps = {n: max(4, int(steps.get(n, max(10, 250_000 // n)) * args.steps)) for n in sizes}

@@ -369,3 +369,55 @@ def test_nmpc_equals_linear_mpc_on_a_linear_plant_and_keeps_its_bounds(slider):
     assert np.max(np.abs(f)) <= 0.5 + 1e-12 and np.max(f) > 0.5 - 1e-6          # active, never beyond
     assert np.max(v) <= 0.4 + 1e-6 and np.max(v) > 0.4 - 1e-3
     assert len(bounded.solve_times) == 40 and np.nanmax(run["ctrl.nmpc.iterations"]) < 100
+
+
+def test_lqr_on_the_tilting_mechanism_stabilises_the_coaxial_hover_oscillation():
+    """Seed 001's coaxial helicopter (coaxial-fixed-pitch) is unstable in hover; the shipped scenario
+    examples/scenarios/coax-lqr-kf.yaml stabilises it with a discrete LQR on the tilt rates.
+
+    * ``keep_coordinates`` makes the tilt angles states: θ̇ = tilt rate input (row of A zero, B = 1).
+    * Open loop, flown from 0.1 m/s off the hover: the whirl mode's modal amplitude wᴴ δξ(t) (w its left
+      eigenvector) grows as e^{σt} with σ = +0.0475 1/s of the linearization.
+    * Closed loop (truth feedback, the scenario's design): the flown δξ(kT) equals (F − GK)^k δξ₀ of the
+      design (F, G the ZOH discretisation, so its eigenvalues are the Riccati poles) to 1 % of the
+      perturbation, and the design's Lyapunov function V = δξᵀ S δξ (S the Riccati solution:
+      V_{k+1} − V_k = −δξᵀ(Q + KᵀRK)δξ) never increases."""
+    from rotorlab.control.scenario import build_scenario, load_scenario
+    from rotorlab.estimation import chart_of, discretize
+    spec = load_scenario(Path(__file__).parents[1] / "examples" / "scenarios" / "coax-lqr-kf.yaml")
+    spec = spec.model_copy(update={"sensors": [], "estimator": None, "wind": None})
+    parts = build_scenario(spec)
+    model, lin, lqr = parts["design"], parts["lin"], parts["controller"]
+    ip, jr = lin.state_names.index("C.tilt_pitch"), lin.input_names.index("tilt_pitch_rate")
+    assert np.all(lin.A[ip] == 0) and lin.B[ip, jr] == 1.0 and np.count_nonzero(lin.B[ip]) == 1
+    assert set(lin.dropped_states) == {"C.x_shift", "C.y_shift"}      # the other prescribed coordinates
+    ch = chart_of(model, lin)
+    eps = 0.1
+    x0 = model.make_state({"base.vx": eps}, base=lin.x0)
+
+    # open loop: the unstable whirl grows at its eigenvalue's rate
+    lam, W = np.linalg.eig(lin.A.T)                     # left eigenvectors of A
+    k = int(np.argmax(lam.real))
+    assert lam[k].real == pytest.approx(0.0475, abs=5e-4) and abs(lam[k].imag) == pytest.approx(0.4065, abs=5e-4)
+    ol = model.simulate(15.0, dt=0.02, x0=x0, compiled=False, output_dt=15.0)
+    z = [abs(W[:, k].conj() @ ch.local_numeric(x, lin.x0)) for x in (x0, ol.final_state)]
+    assert z[1] / z[0] == pytest.approx(math.exp(lam[k].real * 15.0), rel=0.03)
+
+    # closed loop: the design's sampled-data dynamics
+    T = lqr.period
+    run = fly(model, 10.0, controller=lqr, x0=x0, compiled=False, dt=spec.dt,
+              reference={n: 0.0 if n != "base.z" else -20.0 for n in lqr.reference_names})
+    assert run.metadata["tick"] == pytest.approx(T)
+    idx = lqr.state_idx
+    xi = np.array([ch.local_numeric(x, lin.x0) for x in run.states])[:, idx]
+    cols = [lin.input_names.index(n) for n in lqr.input_names]
+    F, G = discretize(lin.A[np.ix_(idx, idx)], lin.B[np.ix_(idx, cols)], T)
+    Acl = F - G @ lqr.K
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(Acl)), np.sort_complex(lqr.poles), atol=1e-9)
+    assert np.max(np.abs(lqr.poles)) < 1
+    pred = [xi[0]]
+    for _ in range(len(xi) - 1):
+        pred.append(Acl @ pred[-1])
+    assert np.max(np.abs(xi - np.array(pred))) < 0.01 * eps
+    V = np.einsum("ki,ij,kj->k", xi, lqr.S, xi)
+    assert np.all(np.diff(V) <= 1e-6 * V[0]) and V[-1] < 0.01 * V[0]

@@ -21,7 +21,7 @@ from rotorlab.analysis import (
     linearize,
     period_averaged,
 )
-from rotorlab.errors import RotorlabError
+from rotorlab.errors import RotorlabError, SpecError
 from rotorlab.spec import spec_from_dict
 
 G = 9.80665
@@ -220,6 +220,14 @@ def test_integrated_prescribed_coordinate_is_dropped_and_the_pendulum_is_galilea
     assert lin.state_names == ("pivot.angle", "pivot.angle_rate")
     w0 = math.sqrt(m * G * l / (I + m * l * l))
     np.testing.assert_allclose(lin.eigenvalues(), [-1j * w0, 1j * w0], rtol=1e-12, atol=1e-12)
+    # kept as a state (an actuator position): ṡ = cart_speed, and s does not act on the pendulum
+    kept = linearize(model, model.default_state(), {"cart_speed": 1.5}, keep_coordinates=["track.s"])
+    assert kept.state_names == ("track.s", "pivot.angle", "pivot.angle_rate") and kept.dropped_states == ()
+    np.testing.assert_allclose(kept.B.ravel(), [1.0, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(kept.A[:, 0], 0.0, atol=1e-12)
+    np.testing.assert_allclose(kept.A[1:, 1:], lin.A, atol=1e-12)
+    with pytest.raises(SpecError, match="keep_coordinates: 'pivot.angle' is not an integrated prescribed"):
+        linearize(model, model.default_state(), {"cart_speed": 1.5}, keep_coordinates=["pivot.angle"])
 
 
 # ---------------------------------------------------------------------------------- Floquet analysis

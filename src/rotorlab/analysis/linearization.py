@@ -14,7 +14,9 @@ in *reduced* coordinates ξ:
 * integrated prescribed coordinates (a rotor azimuth ψ with ψ̇ = Ω an input) are dropped: their row
   of ∂ẋ/∂x is zero and their rate is an input, so they are not dynamics but a clock. The model is
   the *frozen-azimuth* model at the ψ of ``x0`` (see :mod:`rotorlab.analysis.periodic` for
-  periodic coefficients: Floquet analysis and averaging).
+  periodic coefficients: Floquet analysis and averaging). ``keep_coordinates`` keeps chosen ones
+  as states (an actuator angle driven by a rate input, e.g. a tilting mechanism: its row of A is
+  zero, its row of B selects the rate input, and its column of A is its effect on the vehicle).
 
 References
 ----------
@@ -42,6 +44,7 @@ __all__ = [
     "linearize",
     "default_ignored_states",
     "prescribed_coordinates",
+    "kept_coordinates",
 ]
 
 
@@ -318,13 +321,13 @@ class _Symbolic:
     """CasADi functions of (t, x0, u, p): A, B, ξ̇0, C_y, D_y, y0, E, T at δξ = 0; the full
     Jacobian and an RK4 step of the variational equation for Floquet analysis."""
 
-    def __init__(self, model, reduce_attitude: bool):
+    def __init__(self, model, reduce_attitude: bool, keep: tuple = ()):
         nx, nu, npar = model.nx, model.nu, model.np
         t = ca.SX.sym("t")
         x0 = ca.SX.sym("x0", nx)
         u = ca.SX.sym("u", nu)
         p = ca.SX.sym("p", npar)
-        self.prescribed = _prescribed_indices(model)
+        self.prescribed = [i for i in _prescribed_indices(model) if model.state_names[i] not in keep]
         lay = _Layout(model, reduce_attitude, self.prescribed)
         self.layout = lay
         d = ca.SX.sym("dxi", lay.n)
@@ -411,10 +414,26 @@ class _Symbolic:
         return self._variational
 
 
-def _symbolic(model, reduce_attitude: bool) -> _Symbolic:
-    """The symbolic linearization of ``model``'s graph (made once per description, see ``Model.derived``)."""
-    key = bool(reduce_attitude)
-    return model.derived(("linearization", key), lambda m: _Symbolic(m, key))
+def _symbolic(model, reduce_attitude: bool, keep: Sequence[str] = ()) -> _Symbolic:
+    """The symbolic linearization of ``model``'s graph (made once per description and kept
+    coordinates, see ``Model.derived``)."""
+    key, kept = bool(reduce_attitude), kept_coordinates(model, keep)
+    name = ("linearization", key) if not kept else ("linearization", key, kept)
+    return model.derived(name, lambda m: _Symbolic(m, key, kept))
+
+
+def kept_coordinates(model, keep: Sequence[str] | None) -> tuple:
+    """``keep`` checked against :func:`prescribed_coordinates` and put in state order."""
+    if not keep:
+        return ()
+    if isinstance(keep, str):
+        keep = [keep]
+    known = prescribed_coordinates(model)
+    unknown = [k for k in keep if k not in known]
+    if unknown:
+        raise SpecError(f"keep_coordinates: {unknown[0]!r} is not an integrated prescribed coordinate of "
+                        f"{model.name} (they are: {', '.join(known) or 'none'})")
+    return tuple(n for n in known if n in keep)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -494,7 +513,8 @@ def default_ignored_states(model) -> list[str]:
 
 def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Sequence[str] | None = None,
               tol: float = 1e-6, allow_non_equilibrium: bool = False, reduce_attitude: bool = True,
-              ignore_states: Sequence[str] | None = None, workspace=None) -> LinearModel:
+              ignore_states: Sequence[str] | None = None, workspace=None,
+              keep_coordinates: Sequence[str] = ()) -> LinearModel:
     r"""Exact linearization of ``model`` at (t, x0, u0, p), from the graph's Jacobians.
 
     With x = φ(ξ) the map from reduced coordinates (every free-joint quaternion replaced by the
@@ -547,6 +567,12 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
     ignore_states : list of str, optional
         Reduced state names excluded from the equilibrium check; replaces the default set
         (pass ``default_ignored_states(model) + [...]`` to extend it, ``[]`` to check all).
+    keep_coordinates : list of str, optional
+        Integrated prescribed coordinates to keep as states (e.g. ``C.tilt_pitch``, an actuator
+        angle whose rate is an input) instead of holding them at x0; like positions, they are left out
+        of the default equilibrium check. Controllers and filters
+        designed on the result read them through the matching chart
+        (:func:`rotorlab.estimation.chart` with ``keep=``).
 
     Returns
     -------
@@ -580,7 +606,7 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
         p = getattr(point, "p", None) if p is None else p
         t = getattr(point, "t", 0.0) if t is None else t
     t = 0.0 if t is None else float(t)
-    sym = _symbolic(model, reduce_attitude)
+    sym = _symbolic(model, reduce_attitude, keep_coordinates)
     x = _operating_state(model, x0)
     u = _inputs(model, u0)
     pv = parameter_vector(model, p, workspace)
@@ -590,8 +616,10 @@ def linearize(model, x0, u0=None, *, p=None, t: float | None = None, outputs: Se
     lay = sym.layout
     names = lay.names
     dropped = [model.state_names[i] for i in sym.prescribed]
+    dropped_all = prescribed_coordinates(model)       # kept ones drift at their rate, like positions
 
-    ignored = default_ignored_states(model) if ignore_states is None else list(ignore_states)
+    ignored = default_ignored_states(model) + [n for n in names if n in dropped_all] if ignore_states is None \
+        else list(ignore_states)
     unknown = [n for n in ignored if n not in names and n not in dropped]
     if unknown:
         raise SpecError(f"ignore_states: unknown states {unknown}; states: {', '.join(names)}")

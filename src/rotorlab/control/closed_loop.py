@@ -432,8 +432,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         nis = ca.if_else(e_fire > 0.5, res[3], ca.DM.nan(len(est_idx), 1), True) if est_idx else ca.MX(0, 1)
         new_parts.update(e=e_next, xhat=xhat, P=P)
         if ncov:
-            from ..estimation.manifold import chart
-            err = chart(model).local_fn(x, xhat)
+            err = estimator.chart.local_fn(x, xhat)
             Pm = ca.reshape(P, ncov, ncov)
             nees = ca.if_else(e_fire > 0.5, ca.dot(err, ca.solve(Pm, err)), ca.DM.nan(1, 1))
     else:
@@ -612,8 +611,7 @@ def _make_result(model, suite, estimator, ctrl, times, L, ncov, est_idx, pvec, m
             units[f"est.{joint}.{a}"] = "rad"
             groups["estimate"].append(f"est.{joint}.{a}")
     if ncov:
-        from ..estimation.manifold import chart
-        ch = chart(model)
+        ch = estimator.chart
         block = L[o:o + ncov * ncov] if L.size else np.zeros((ncov * ncov, 0))
         o += ncov * ncov
         diag = block[[i * ncov + i for i in range(ncov)]]

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import DimensionError, SpecError
 from ..estimation.kalman import discretize
-from ..estimation.manifold import chart
+from ..estimation.manifold import chart_of
 from .signals import signal_expression
 
 __all__ = ["LQR", "GainScheduledController", "weight_matrix", "subsystem"]
@@ -124,9 +124,9 @@ class LQR:
 
     def bind(self, model) -> None:
         """Attach the model whose state the law reads (the closed loop does this)."""
-        if chart(model).names != list(self.lin.state_names):
+        if chart_of(model, self.lin).names != list(self.lin.state_names):
             raise SpecError(f"LQR designed on states {list(self.lin.state_names)} cannot read {model.name}'s state "
-                            f"(reduced states {chart(model).names})")
+                            f"(reduced states {chart_of(model, self.lin).names})")
         self.model = model
         self._fn = None
 
@@ -136,7 +136,7 @@ class LQR:
     def law(self, x, r):
         """u(x, r) as a CasADi expression."""
         m = self.model
-        ch = chart(m)
+        ch = chart_of(m, self.lin)
         d = ch.local(x, ca.DM(self.lin.x0))[self.state_idx]
         ref = ca.DM.zeros(len(self.state_names))
         ref = ca.SX(ref)

@@ -50,7 +50,7 @@ import numpy as np
 
 from ..errors import ControlError, SpecError
 from ..estimation.kalman import discretize
-from ..estimation.manifold import chart
+from ..estimation.manifold import chart_of
 from .lqr import subsystem, weight_matrix
 
 __all__ = ["LinearMPC"]
@@ -164,10 +164,10 @@ class LinearMPC:
         self.last_internals = np.full(4, np.nan)
 
     def bind(self, model) -> None:
-        if chart(model).names != list(self.lin.state_names):
+        if chart_of(model, self.lin).names != list(self.lin.state_names):
             raise SpecError(f"MPC designed on states {self.state_names} cannot read {model.name}'s state")
         self.model = model
-        self._local = chart(model).local_fn
+        self._local = chart_of(model, self.lin).local_fn
         self._u_index = [model.input_names.index(n) for n in self.input_names]
         self.u0_sel = self._full_u0[self._u_index]
         self._qp = None

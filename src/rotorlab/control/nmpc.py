@@ -34,7 +34,7 @@ import numpy as np
 
 from ..errors import ControlError, SpecError
 from ..estimation.kalman import discretize
-from ..estimation.manifold import chart
+from ..estimation.manifold import chart_of
 from .lqr import weight_matrix
 
 __all__ = ["NonlinearMPC"]
@@ -74,7 +74,7 @@ class NonlinearMPC:
             raise SpecError(f"NMPC substeps must be >= 1, got {substeps!r}")
         self.substeps = int(substeps)
         self.model = model
-        self.chart = chart(model)
+        self.chart = chart_of(model, lin)
         if list(lin.state_names) != self.chart.names:
             raise SpecError("NonlinearMPC needs the full reduced linearization of its model "
                             f"(states {self.chart.names}), got {list(lin.state_names)}")
@@ -116,7 +116,7 @@ class NonlinearMPC:
         self.last_internals = np.full(3, np.nan)
 
     def bind(self, model) -> None:
-        if chart(model).names != self.state_names:
+        if chart_of(model, self.lin).names != self.state_names:
             raise SpecError(f"NMPC designed on states {self.state_names} cannot read {model.name}'s state")
 
     def _origin(self, name: str) -> float:

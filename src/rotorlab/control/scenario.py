@@ -7,8 +7,9 @@ A scenario (YAML or JSON) is flown by :func:`run_scenario` (``rotorlab fly VEHIC
     seed: 1                     # sensor noise
     wind: {type: dryden, ...}   # the plant's wind (the estimator and controller are designed without it)
     initial: {base.x: 0.5}      # true initial state: named values over the operating point
-    operating_point: {x: {...}, u: {...}, trim: true, free_inputs: [...]}   # optional: otherwise the
-                                # vehicle's initial state and inputs (trim: the hover trim from them)
+    operating_point: {x: {...}, u: {...}, trim: true, free_inputs: [...], keep_coordinates: [...]}
+                                # optional: otherwise the vehicle's initial state and inputs (trim: the
+                                # hover trim from them; keep_coordinates: actuator angles as design states)
     sensors: [{type: rate_gyro, name: gyro, rate_hz: 100, noise_std: 0.002}, ...]
     estimator: {type: kf | ekf | ukf | complementary, rate_hz: 100, ...}
     controller: {type: lqr | mpc | nmpc | pid | rate_feedback, rate_hz: 50, ...}
@@ -66,6 +67,9 @@ class OperatingPointSpec(_Strict):
     u: dict[str, float] = Field(default_factory=dict, description="Input values over the vehicle's defaults")
     trim: bool = Field(False, description="Trim in hover (rotorlab.analysis.trim, TrimTarget()) from that guess")
     free_inputs: list[str] | None = Field(None, description="Inputs the trim solves for (default: its own)")
+    keep_coordinates: list[str] = Field(default_factory=list, description=(
+        "Integrated prescribed coordinates kept as states of the design model (actuator angles driven by rate "
+        "inputs, e.g. C.tilt_pitch); see linearize"))
 
 
 class ScenarioSpec(_Strict):
@@ -177,7 +181,8 @@ def build_scenario(scenario: ScenarioSpec, vehicle: str | None = None) -> dict:
         tr = trim(design, TrimTarget(), free_inputs=scenario.operating_point.free_inputs, x_guess=x_op, u_guess=u_op)
         point = tr.operating_point
         x_op, u_op = np.asarray(point.x0), np.asarray(point.u0)
-    lin = linearize(design, x_op, u_op, allow_non_equilibrium=True)
+    keep = scenario.operating_point.keep_coordinates
+    lin = linearize(design, x_op, u_op, allow_non_equilibrium=True, keep_coordinates=keep)
     suite = SensorSuite(plant, scenario.sensors) if scenario.sensors else None
 
     est = None
@@ -195,7 +200,7 @@ def build_scenario(scenario: ScenarioSpec, vehicle: str | None = None) -> dict:
             est = KalmanFilter(lin, suite, period=period, **cfg)
         elif kind in ("ekf", "ukf"):
             cls = ExtendedKalmanFilter if kind == "ekf" else UnscentedKalmanFilter
-            est = cls(design, suite, period=period, p=None, **cfg)
+            est = cls(design, suite, period=period, p=None, keep_coordinates=keep, **cfg)
         elif kind == "complementary":
             est = ComplementaryFilter(suite, period=period, x_ref=x_op, **cfg)
         else:

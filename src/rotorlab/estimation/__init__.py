@@ -9,8 +9,8 @@ seeded noise, bias, random walk, scale factor, quantisation, saturation, rate, l
 from .complementary import ComplementaryFilter
 from .consistency import chi2_bounds, nees
 from .kalman import ExtendedKalmanFilter, KalmanFilter, UnscentedKalmanFilter, discretize, kalman_update
-from .manifold import ReducedChart, chart
+from .manifold import ReducedChart, chart, chart_of
 from .sensors import SensorSuite, parse_sensors
 
 __all__ = ["SensorSuite", "parse_sensors", "KalmanFilter", "ExtendedKalmanFilter", "UnscentedKalmanFilter",
-           "ComplementaryFilter", "discretize", "kalman_update", "ReducedChart", "chart", "nees", "chi2_bounds"]
+           "ComplementaryFilter", "discretize", "kalman_update", "ReducedChart", "chart", "chart_of", "nees", "chi2_bounds"]

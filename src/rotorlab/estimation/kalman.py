@@ -54,7 +54,7 @@ import numpy as np
 
 from ..errors import DimensionError, SpecError
 from .delayed import DelayedMeasurements
-from .manifold import chart
+from .manifold import chart, chart_of
 
 __all__ = ["KalmanFilter", "ExtendedKalmanFilter", "UnscentedKalmanFilter", "discretize", "kalman_update"]
 
@@ -109,11 +109,11 @@ class _Filter(DelayedMeasurements):
     kind = "filter"
     sym = ca.SX
 
-    def __init__(self, model, suite, sensors: Sequence[str] | None, period: float, P0, R=None, p=None):
+    def __init__(self, model, suite, sensors: Sequence[str] | None, period: float, P0, R=None, p=None, keep=()):
         if not (isinstance(period, (int, float)) and period > 0 and math.isfinite(period)):
             raise SpecError(f"estimator period must be > 0 s, got {period!r}")
         self.model, self.suite, self.period = model, suite, float(period)
-        self.chart = chart(model)
+        self.chart = chart(model, keep)
         self.n = self.chart.n
         self.sensor_names = list(sensors) if sensors is not None else [s.name for s in suite.sensors]
         self.indices = [suite.indices([s]) for s in self.sensor_names]
@@ -252,7 +252,7 @@ class KalmanFilter(_Filter):
 
     def __init__(self, lin, suite, *, period: float, Q, P0, sensors: Sequence[str] | None = None, R=None):
         model = suite.model
-        super().__init__(model, suite, sensors, period, P0, R, p=lin.p)
+        super().__init__(model, suite, sensors, period, P0, R, p=lin.p, keep=chart_of(model, lin).keep)
         if list(lin.state_names) != self.chart.names:
             raise SpecError("KalmanFilter needs the full reduced linearization of the sensors' model "
                             f"(states {self.chart.names}), got {list(lin.state_names)}")
@@ -296,12 +296,13 @@ class KalmanFilter(_Filter):
 
 
 class _NonlinearFilter(_Filter):
-    def __init__(self, model, suite, *, period: float, Q, P0, sensors=None, R=None, substeps: int = 1, p=None):
+    def __init__(self, model, suite, *, period: float, Q, P0, sensors=None, R=None, substeps: int = 1, p=None,
+                 keep_coordinates: Sequence[str] = ()):
         if suite.model is not model:
             # the filter's model may differ from the plant (e.g. no wind); sensors are re-bound to it
             from .sensors import SensorSuite
             suite = SensorSuite(model, [s.spec for s in suite.sensors])
-        super().__init__(model, suite, sensors, period, P0, R, p)
+        super().__init__(model, suite, sensors, period, P0, R, p, keep=keep_coordinates)
         if int(substeps) < 1:
             raise SpecError(f"substeps must be >= 1, got {substeps!r}")
         self.substeps = int(substeps)
@@ -343,6 +344,7 @@ class ExtendedKalmanFilter(_NonlinearFilter):
     substeps : int
         RK4 steps per period for the state prediction.
     p : parameters of the filter's model.
+    keep_coordinates : integrated prescribed coordinates estimated as states (as ``linearize``'s).
     """
 
     kind = "ekf"

@@ -7,7 +7,8 @@ replaced by the body-axis rotation error δθ of
 .. math:: q = q_0 \otimes \exp(\delta\theta), \qquad \exp(\delta\theta) \approx
           (1 - |\delta\theta|^2/8,\ \delta\theta/2\,(1 - |\delta\theta|^2/24))
 
-and integrated prescribed coordinates (a rotor azimuth) are dropped. :func:`retract` is
+and integrated prescribed coordinates (a rotor azimuth) are dropped, except those kept
+(``keep``, as ``linearize(..., keep_coordinates=...)``: an actuator angle driven by a rate input). :func:`retract` is
 x = φ(δξ; x₀) (the same map, by the same code, as ``linearize``), :func:`local` its inverse
 δξ = ψ(x; x₀) with δθ = 2 asin(|r_v|) r_v/|r_v| (r = q₀* ⊗ q, short arc) by its series, so that
 ψ(φ(δξ)) = δξ + O(|δξ|⁵).
@@ -24,10 +25,10 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from ..analysis.linearization import _Layout, _quat_conj, _quat_exp, _symbolic
+from ..analysis.linearization import _Layout, _quat_conj, _quat_exp, _symbolic, kept_coordinates, prescribed_coordinates
 from ..mbd.rotations import quat_multiply
 
-__all__ = ["ReducedChart", "chart"]
+__all__ = ["ReducedChart", "chart", "chart_of"]
 
 
 class ReducedChart:
@@ -40,8 +41,9 @@ class ReducedChart:
     names, units : list[str]
     """
 
-    def __init__(self, model):
-        prescribed = _symbolic(model, True).prescribed
+    def __init__(self, model, keep: tuple = ()):
+        prescribed = _symbolic(model, True, keep).prescribed
+        self.keep = tuple(keep)
         self.layout = _Layout(model, True, prescribed)
         self.model = model
         self.n = self.layout.n
@@ -99,10 +101,17 @@ class ReducedChart:
 
 
 @cache
-def _chart(model) -> ReducedChart:
-    return ReducedChart(model)
+def _chart(model, keep: tuple) -> ReducedChart:
+    return ReducedChart(model, keep)
 
 
-def chart(model) -> ReducedChart:
-    """The (cached) reduced chart of ``model``."""
-    return _chart(model)
+def chart(model, keep=()) -> ReducedChart:
+    """The (cached) reduced chart of ``model`` (with the integrated prescribed coordinates ``keep``)."""
+    return _chart(model, kept_coordinates(model, keep))
+
+
+def chart_of(model, lin) -> ReducedChart:
+    """The chart of ``model`` in which a linear model ``lin`` of it has its states (the prescribed
+    coordinates that ``lin`` kept as states, see ``linearize(..., keep_coordinates=...)``)."""
+    known = set(prescribed_coordinates(model))
+    return chart(model, [n for n in lin.state_names if n in known])

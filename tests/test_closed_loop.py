@@ -236,7 +236,8 @@ def test_pid_back_calculation_limits_windup(slider):
 
 def test_discrete_controller_is_exactly_zero_order_held_at_its_rate(body, lin):
     """A 20 Hz LQR on a 100 Hz plant: the command changes only at multiples of 50 ms, and the truth equals
-    open-loop ``simulate`` runs of 50 ms, each with that interval's command constant, chained."""
+    open-loop ``simulate`` runs of 50 ms, each with that interval's command constant, chained, up to and
+    including the end of the flight (t = 1 s, where the last command is shown held)."""
     ctrl = LQR(lin, Q=1.0, R=1.0, period=0.05, references=["base.x"])
     x0 = body.make_state({"base.z": -10.0, "base.vy": 0.3, "base.wz": 0.2})
     run = fly(body, 1.0, controller=ctrl, reference={"base.x": 1.0}, x0=x0, compiled=False, dt=0.01)
@@ -245,6 +246,7 @@ def test_discrete_controller_is_exactly_zero_order_held_at_its_rate(body, lin):
     change = np.flatnonzero(np.abs(np.diff(fx)) > 0) + 1
     assert change.size > 5 and np.allclose(np.round(t[change] / 0.05) * 0.05, t[change], atol=1e-12)
     assert run.metadata["tick"] == pytest.approx(0.05)
+    assert t.size == 21 and t[-1] == pytest.approx(1.0) and fx[-1] == fx[-2]
     x = x0
     for k in range(t.size):
         assert np.allclose(run.states[k], x, atol=1e-12, rtol=0)

@@ -113,20 +113,22 @@ def test_sensor_error_model_bias_scale_quantisation_saturation_and_latency(body)
     ctrl = LQR(lin, Q=1.0, R=1.0, period=0.02)
     x0 = body.make_state({"base.z": -10.0, "base.wx": 0.02, "base.wy": 0.3, "base.vx": 1.0})
     run = fly(body, 1.0, controller=ctrl, sensors=sensors, x0=x0, compiled=False, dt=0.01)
-    t, T0 = run.time, run.metadata["tick"]
+    t, T0 = run.time[:-1], run.metadata["tick"]       # the last sample (t = 1 s, the end) has no reading
+    assert run.time[-1] == pytest.approx(1.0) and np.isnan(run["meas.gyro.x"][-1])
     for axis, b, i in (("x", 0.01, "base.wx"), ("y", -0.02, "base.wy")):
         # the reading at tick k is the one sampled at the last 50 Hz sample time <= t_k
         k = (np.floor(t / 0.02 + 1e-9) * 0.02 / T0).round().astype(int)
         w = run[i][k]
         expected = np.clip(0.004 * np.round((1.1 * w + b) / 0.004), -0.05, 0.05)
-        assert np.allclose(run[f"meas.gyro.{axis}"], expected, atol=1e-12)
-    assert np.max(np.abs(run["meas.gyro.y"])) == pytest.approx(0.05)      # saturated at the start
+        assert np.allclose(run[f"meas.gyro.{axis}"][:-1], expected, atol=1e-12)
+    assert np.nanmax(np.abs(run["meas.gyro.y"])) == pytest.approx(0.05)      # saturated at the start
     late = t >= 0.1
     sample_tick = (np.floor((t[late] - 0.1) / 0.1 + 1e-9) * 0.1 / T0).round().astype(int)
-    assert np.allclose(run["meas.gps.n"][late], run["base.x"][sample_tick], atol=1e-12)
+    assert np.allclose(run["meas.gps.n"][:-1][late], run["base.x"][sample_tick], atol=1e-12)
     noisy = [{**sensors[1], "noise_std": 0.5, "bias_std": 1.0, "bias_walk": 0.1}]
     a, b2, c = (fly(body, 0.5, controller=ctrl, sensors=noisy, x0=x0, compiled=False, dt=0.01, seed=s) for s in (3, 3, 4))
-    assert np.array_equal(a["meas.gps.n"], b2["meas.gps.n"]) and not np.allclose(a["meas.gps.n"], c["meas.gps.n"])
+    assert np.array_equal(a["meas.gps.n"], b2["meas.gps.n"], equal_nan=True)
+    assert not np.allclose(a["meas.gps.n"][:-1], c["meas.gps.n"][:-1])
 
 
 def test_sensor_on_unknown_body_or_point_is_a_clear_error(body):

@@ -44,8 +44,8 @@ def test_scenario_run_is_reproducible_by_seed():
     a = run_scenario(SCENARIO, VEHICLE, compiled=False, duration=1.0)
     b = run_scenario(SCENARIO, VEHICLE, compiled=False, duration=1.0)
     c = run_scenario(SCENARIO, VEHICLE, compiled=False, duration=1.0, seed=9)
-    assert np.array_equal(a["meas.gps.n"], b["meas.gps.n"]) and np.array_equal(a.states, b.states)
-    assert not np.allclose(a["meas.gps.n"], c["meas.gps.n"])
+    assert np.array_equal(a["meas.gps.n"], b["meas.gps.n"], equal_nan=True) and np.array_equal(a.states, b.states)
+    assert not np.allclose(a["meas.gps.n"][:-1], c["meas.gps.n"][:-1])     # (no reading at the end: NaN)
 
 
 def test_bad_scenarios_are_one_line_errors_with_exit_code_2(tmp_path):

@@ -30,7 +30,11 @@ tick, at its own rate (MPC is one).
 Everything lands in a :class:`ClosedLoopResult` (a :class:`~rotorlab.sim.Result`): truth (state
 names), commands ``input.*``, measurements as delivered ``meas.*``, estimates ``est.*``, standard
 deviations ``std.*`` (√diag P, reduced states), innovation tests ``nis.<sensor>``, ``nees``,
-references ``ref.*`` and controller internals ``ctrl.*``, one sample per tick.
+references ``ref.*`` and controller internals ``ctrl.*``, one sample per tick t_k (the values at its
+start) and one at the end, t₀ + N T₀ (N = ⌈duration / T₀⌉ ticks, so t_end = t₀ + duration when the
+duration is a whole number of ticks): the true state there, the commands, estimates, standard deviations
+and internals held from the last tick, the reference at t_end, and NaN for the measurements, NIS and
+NEES (nothing is sampled there). A run that diverged or stopped ends at its last tick.
 """
 
 from __future__ import annotations
@@ -338,7 +342,8 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         prev = np.concatenate([[-1], ticks[:-1]])
         before = np.where(prev[:, None] >= 0, count[np.maximum(prev, 0)], 0)
         avail[ticks] = (count[ticks] - before) > 0
-    R = _reference_matrix(reference, ctrl.reference_names, times)
+    R = _reference_matrix(reference, ctrl.reference_names, np.append(times, times[-1] + T0))
+    R, r_end = R[:-1], R[-1]
 
     # ---- carried state layout Z = [x, bias, held, lines, e, xhat, P, c, u, internals]
     nx, nu = model.nx, model.nu
@@ -439,6 +444,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         xhat = x
     x_fb = xhat if feedback == "estimate" else x
     pre_log = [logs_meas, xhat, new_parts["P"], nis, nees]
+    n_meas, n_nis, n_nees = (int(v.shape[0]) for v in (logs_meas, nis, nees))
 
     def _assemble(parts_):
         return ca.vertcat(*[parts_[name] for name, _n in sizes])
@@ -560,8 +566,17 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         X_end = Zc[offs["x"]] if not message else None
     run = _time.perf_counter() - run0
     wall = _time.perf_counter() - wall0
+    times_out = times[:done]
+    if not message and logs:
+        # the sample at t_end: the true state there; commands, estimates (and their std) and controller
+        # internals held from the last tick; no measurement, NIS or NEES (NaN); the reference at t_end
+        nan = np.full(n_meas, np.nan)
+        xhat_end = Zc[offs["xhat"]] if estimator is not None else X_end
+        logs.append(np.concatenate([X_end, Zc[offs["u"]], nan, xhat_end, Zc[offs["P"]], np.full(n_nis + n_nees, np.nan),
+                                    Zc[offs["int"]], r_end])[:, None])
+        times_out = np.append(times_out, times[-1] + T0)
     Lall = np.hstack(logs) if logs else np.zeros((0, 0))
-    return _make_result(model, suite, estimator, ctrl, times[:Lall.shape[1]], Lall, ncov, est_idx, pvec, dict(
+    return _make_result(model, suite, estimator, ctrl, times_out, Lall, ncov, est_idx, pvec, dict(
         duration=float(duration), dt=dt, tick=T0, controller=getattr(ctrl, "kind", "?"),
         controller_period=ctrl.period, estimator=getattr(estimator, "kind", "none"),
         estimator_period=getattr(estimator, "period", 0.0), feedback=feedback, seed=int(seed),

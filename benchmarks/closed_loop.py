@@ -71,7 +71,7 @@ def scenario_runs(names, duration=None) -> list[dict]:
         setup = time.perf_counter() - t0
         res = run_scenario(spec, duration=duration)
         rt = res.metadata["run_time_s"]
-        span = float(res.time[-1] - res.time[0]) + res.metadata["tick"]
+        span = float(res.time[-1] - res.time[0])             # the result ends at the end of the flight
         row = {"scenario": name, "vehicle": res.metadata["model"], "controller": res.metadata["controller"],
                "estimator": res.metadata["estimator"], "flown_s": span, "loop_s": rt, "rtf": span / rt,
                "first_run_s": setup, "compiled": res.metadata["compiled"], "success": res.success}

@@ -199,3 +199,31 @@ def test_the_compile_time_policy_and_the_compile_log(cache, gcc_calls, monkeypat
     compiled._warned.clear()
     with pytest.warns(RotorlabWarning, match="ROTORLAB_OPTIMIZE='fastest'"):
         assert compiled.optimisation_flags(300_000)[0] == "-O3"
+
+
+def test_the_c_source_is_generated_once_per_process_for_the_same_function(cache, gcc_calls, monkeypatch):
+    """compile_function and source_size generate the C of a Function's content once: a second, equal
+    Function (built anew) loads the library without generating C again; a damaged library is still
+    detected and rebuilt from newly generated C."""
+    import casadi as ca
+    generated = []
+    real = compiled._generate
+    monkeypatch.setattr(compiled, "_generate", lambda fn, name: generated.append(name) or real(fn, name))
+
+    def build():
+        x = ca.SX.sym("x", 3)
+        return ca.Function("memo_probe", [x], [ca.sin(x) * ca.dot(x, x) + 0.25])
+    size = compiled.source_size(build())
+    first = compiled.compile_function(build())
+    assert size > 0 and len(generated) == 2 and len(gcc_calls) == 1          # the size, then the library
+    again = compiled.compile_function(build())
+    assert compiled.source_size(build()) == size and len(generated) == 2 and len(gcc_calls) == 1
+    x = np.array([0.3, -1.2, 2.0])
+    expected = np.sin(x) * (x @ x) + 0.25
+    for fn in (first, again):
+        np.testing.assert_allclose(np.asarray(fn(x)).ravel(), expected, rtol=1e-14)
+    (lib,) = cache.glob("memo_probe_*.so")
+    damage(lib, lib.read_bytes()[: lib.stat().st_size // 2])
+    rebuilt = compiled.compile_function(build())
+    assert len(generated) == 3 and len(gcc_calls) == 2
+    np.testing.assert_allclose(np.asarray(rebuilt(x)).ravel(), expected, rtol=1e-14)

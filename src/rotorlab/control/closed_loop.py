@@ -48,7 +48,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ControlError, SpecError
-from ..sim.compiled import compile_function
+from ..sim.compiled import compile_function, source_size
 from ..sim.inputs import Tabulated
 from ..sim.result import Result
 from ..sim.runge_kutta import rk_step_function
@@ -59,22 +59,6 @@ __all__ = ["fly", "ClosedLoopResult", "PythonController"]
 _CHUNK = 500
 _FUSE_LIMIT = 400_000          # bytes of generated C below which the whole loop is compiled as one function
 _BLOCK_LIMIT = 2_500_000       # bytes of C above which a block stays on the VM (compiled=None; gcc -O0 region)
-
-
-def _source_size(fn: ca.Function) -> int:
-    """Size of the C code CasADi generates for ``fn`` [bytes]."""
-    import os
-    import tempfile
-    with tempfile.TemporaryDirectory() as tmp:
-        cwd = os.getcwd()
-        try:
-            os.chdir(tmp)
-            gen = ca.CodeGenerator("size.c", {"with_header": False})
-            gen.add(fn)
-            gen.generate()
-            return os.path.getsize("size.c")
-        finally:
-            os.chdir(cwd)
 
 
 class PythonController:
@@ -377,7 +361,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
     blocks = [rk_step_function(model, "rk4")] + ([suite.ideal] if suite else []) + \
         ([estimator.step_function()] if estimator is not None else []) + \
         ([ctrl.step_function()] if python_ctrl is None else [])
-    fuse = compiled is not False and python_ctrl is None and sum(_source_size(b) for b in blocks) <= _FUSE_LIMIT
+    fuse = compiled is not False and python_ctrl is None and sum(source_size(b) for b in blocks) <= _FUSE_LIMIT
 
     def native(fn: ca.Function) -> ca.Function:
         """The compiled (cached by source digest) version of one building block, or fn on the VM.
@@ -386,7 +370,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         -O0 after minutes (the RK4 step of a 48k-operation helicopter graph), barely faster than the VM."""
         if compiled is False or fuse:
             return fn
-        if compiled is None and _source_size(fn) > _BLOCK_LIMIT:
+        if compiled is None and source_size(fn) > _BLOCK_LIMIT:
             native_parts.append(False)
             return fn
         c = compile_function(fn)

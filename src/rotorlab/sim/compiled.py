@@ -31,7 +31,7 @@ import casadi as ca
 from ..cache import cache_dir
 from ..errors import RotorlabWarning
 
-__all__ = ["compiler_available", "compile_function", "cache_dir", "cache_limit_bytes", "evict_cache",
+__all__ = ["compiler_available", "compile_function", "source_size", "cache_dir", "cache_limit_bytes", "evict_cache",
            "DEFAULT_CACHE_MAX_MB"]
 
 #: default bound of the compiled-model cache [MB] (``$ROTORLAB_CACHE_MAX_MB`` overrides it)
@@ -224,13 +224,20 @@ def _estimate_seconds(source_bytes: int, flags) -> float:
     return max(1.0, per_mb * source_bytes / 1e6)
 
 
-def compile_function(fn: ca.Function, name: str | None = None, label: str | None = None) -> ca.Function | None:
-    """Native version of ``fn`` (same inputs/outputs), or None when no compiler works or the cache
-    directory is unusable. ``label`` names what is compiled in the announcement (default: the name)."""
-    cc = compiler_available()
-    if cc is None:
-        return None
-    name = name or fn.name()
+# Per-process memo of the C generation, keyed on a Function's serialized content (the same content
+# generates the same C): its size, and the library each (name, flags, folder) resolved to. Generating
+# the C of a large graph costs more than serializing it (0.55 s against 0.21 s for a 63k-instruction
+# filter step), and a run asks for it twice per block (the size, then the cache key).
+_SIZES: dict[str, int] = {}
+_LIBS: dict[tuple, Path] = {}
+
+
+def _content_key(fn: ca.Function) -> str:
+    return hashlib.sha256(fn.serialize().encode()).hexdigest()
+
+
+def _generate(fn: ca.Function, name: str) -> str:
+    """The C source CasADi generates for ``fn`` (as file ``name``.c)."""
     with tempfile.TemporaryDirectory() as tmp:
         cfile = f"{name}.c"
         gen = ca.CodeGenerator(cfile, {"with_header": False, "mex": False})
@@ -241,7 +248,39 @@ def compile_function(fn: ca.Function, name: str | None = None, label: str | None
             gen.generate()
         finally:
             os.chdir(cwd)
-        source = Path(tmp, cfile).read_text()
+        return Path(tmp, cfile).read_text()
+
+
+def source_size(fn: ca.Function) -> int:
+    """Size [bytes] of the C code CasADi generates for ``fn`` (memoised per process by content)."""
+    key = _content_key(fn)
+    if key not in _SIZES:
+        _SIZES[key] = len(_generate(fn, fn.name()))
+    return _SIZES[key]
+
+
+def compile_function(fn: ca.Function, name: str | None = None, label: str | None = None) -> ca.Function | None:
+    """Native version of ``fn`` (same inputs/outputs), or None when no compiler works or the cache
+    directory is unusable. ``label`` names what is compiled in the announcement (default: the name).
+
+    The C is generated only the first time a process sees the Function's content (with these flags
+    and cache folder); afterwards its library is loaded directly (still checked against its checksum,
+    and rebuilt from newly generated C when it is damaged or gone)."""
+    cc = compiler_available()
+    if cc is None:
+        return None
+    name = name or fn.name()
+    key = _content_key(fn)
+    if key in _SIZES:
+        folder = _usable_cache()
+        flags = [*optimisation_flags(_SIZES[key]), *_COMMON]
+        lib = _LIBS.get((key, name, tuple(flags), str(folder)))
+        if folder is not None and lib is not None:
+            loaded = _load(fn.name(), lib)
+            if loaded is not None:
+                return loaded
+    source = _generate(fn, name)
+    _SIZES[key] = len(source)
     flags = [*optimisation_flags(len(source)), *_COMMON]
     digest = hashlib.sha256((source + " ".join(flags) + ca.__version__ + _cpu_identity()).encode()).hexdigest()[:16]
     folder = _usable_cache()
@@ -249,9 +288,11 @@ def compile_function(fn: ca.Function, name: str | None = None, label: str | None
         return None
     lib = folder / f"{name}_{digest}.so"
     loaded = _load(fn.name(), lib)
+    if loaded is None:
+        loaded = _build(cc, flags, source, fn.name(), lib, label or name)
     if loaded is not None:
-        return loaded
-    return _build(cc, flags, source, fn.name(), lib, label or name)
+        _LIBS[(key, name, tuple(flags), str(folder))] = lib
+    return loaded
 
 
 def _log_compile(label: str, source_bytes: int, flags: list[str], seconds: float) -> None:

@@ -309,3 +309,25 @@ def test_delayed_gps_is_compared_with_the_estimate_of_its_sample_time(slider):
             assert worst_err < 1e-12 and worst_nis < 1e-18
         else:
             assert worst_nis > 0.3**2 / 0.01**2 * 0.5              # (0.3 m)² / σ², P ≈ 0
+
+
+def test_ekf_with_a_held_jacobian_is_exact_for_a_constant_jacobian(slider):
+    """``jacobian_every = 5``: on the cart (A constant) the held transition is the fresh one, so the
+    filter equals the every-step EKF step for step (driven by hand with the same readings, one sensor
+    every other step); a period count below 1 is refused."""
+    model, _lin = slider
+    suite = _slider_suite(model)
+    ref = ExtendedKalmanFilter(model, suite, period=0.1, Q=[0.0, 0.04], P0=1.0)
+    held = ExtendedKalmanFilter(model, suite, period=0.1, Q=[0.0, 0.04], P0=1.0, jacobian_every=5)
+    assert held.n_extra == 2 * 2 + 1 and ref.n_extra == 0
+    rng = np.random.default_rng(8)
+    za, zb = ref.initial_state(np.array([0.5, 0.0])), held.initial_state(np.array([0.5, 0.0]))
+    for k in range(1, 13):
+        y = np.r_[0.1 * k + rng.normal(0, 0.3), 0.0, 0.0, 1.0, 0.0, 0.0, rng.normal(0, 0.3)]
+        outs = [[np.asarray(v).reshape(-1) for v in f.step_function()(z, 0.1 * k, [0.5], y, [1.0, float(k % 2)], f.p)]
+                for f, z in ((ref, za), (held, zb))]
+        za, zb = outs[0][0], outs[1][0]
+        for a, b in zip(outs[0][1:], outs[1][1:]):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-14, equal_nan=True)
+    with pytest.raises(SpecError, match="jacobian_every must be a whole number"):
+        ExtendedKalmanFilter(model, suite, period=0.1, Q=0.1, P0=1.0, jacobian_every=0)

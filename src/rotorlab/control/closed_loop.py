@@ -410,20 +410,39 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
     nis = ca.MX(0, 1)
     nees = ca.MX(0, 1)
     if estimator is not None:
-        efn = native(estimator.step_function())
+        if not fuse and compiled is not False and hasattr(estimator, "_update_switch"):
+            efn = estimator.step_function(native)      # its blocks compiled by their own size; its glue on the VM
+        else:
+            efn = native(estimator.step_function())
         p_est = ca.DM(estimator.p) if hasattr(estimator, "p") else ca.DM(pvec)
         e_fire = fl[2 * n_s]
         av = fl[2 * n_s + 2:]
-        res = efn.call([part["e"], t, u_prev, delivered, av, p_est])
-        e_next = ca.if_else(e_fire > 0.5, res[0], part["e"], True)
-        xhat = ca.if_else(e_fire > 0.5, res[1], part["xhat"], True)
-        P = ca.if_else(e_fire > 0.5, res[2], part["P"], True) if ncov else ca.MX(0, 1)
-        nis = ca.if_else(e_fire > 0.5, res[3], ca.DM.nan(len(est_idx), 1), True) if est_idx else ca.MX(0, 1)
-        new_parts.update(e=e_next, xhat=xhat, P=P)
+        # one conditional call (Function.if_else): the estimator and the NEES run only at its ticks. (An MX
+        # if_else(..., short_circuit=True) per output would rebuild each branch from the graph's symbols
+        # and evaluate the estimator once per output.)
+        args = [ca.MX.sym(k, *v.shape) for k, v in (("e", part["e"]), ("t", t), ("u", u_prev), ("y", delivered),
+                                                      ("av", av), ("p", p_est), ("x", x), ("xh", part["xhat"]),
+                                                      ("P", part["P"]))]
+        ea, ta, ua, ya, ava, pa, xa, xha, Pa = args
+        out = efn.call([ea, ta, ua, ya, ava, pa])
+        n_nees = 1 if ncov else 0
         if ncov:
-            err = estimator.chart.local_fn(x, xhat)
-            Pm = ca.reshape(P, ncov, ncov)
-            nees = ca.if_else(e_fire > 0.5, ca.dot(err, ca.solve(Pm, err)), ca.DM.nan(1, 1))
+            xs_, xh_, P_ = ca.SX.sym("x", nx), ca.SX.sym("xh", nx), ca.SX.sym("P", ncov * ncov)
+            err = estimator.chart.local_fn(xs_, xh_)
+            nees_fn = native(ca.Function("nees", [xs_, xh_, P_], [ca.dot(err, ca.solve(ca.reshape(P_, ncov, ncov), err))]))
+            nees_out = [nees_fn(xa, out[1], out[2])]
+        else:
+            nees_out = [ca.MX(0, 1)]
+        run_est = ca.Function("estimator_tick", args, [out[0], out[1], out[2], out[3], *nees_out])
+        skip_est = ca.Function("estimator_hold", args, [ea, xha, Pa, ca.DM.nan(len(est_idx), 1),
+                                                        ca.DM.nan(n_nees, 1)])
+        e_next, xhat, P, nis, nees = ca.Function.if_else("estimator_if", run_est, skip_est)(
+            e_fire > 0.5, part["e"], t, u_prev, delivered, av, p_est, x, part["xhat"], part["P"])
+        if not ncov:
+            P = ca.MX(0, 1)
+        if not est_idx:
+            nis = ca.MX(0, 1)
+        new_parts.update(e=e_next, xhat=xhat, P=P)
     else:
         xhat = x
     x_fb = xhat if feedback == "estimate" else x
@@ -446,10 +465,16 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         # 3. controller in the graph
         cfn = native(ctrl.step_function())
         c_fire = fl[2 * n_s + 1]
-        cres = cfn.call([part["c"], t, x_fb, r, pp])
-        u_new = ca.if_else(c_fire > 0.5, cres[0], u_prev, True)
-        c_next = ca.if_else(c_fire > 0.5, cres[1], part["c"], True) if c0.size else ca.MX(0, 1)
-        ints = ca.if_else(c_fire > 0.5, cres[2], part["int"], True) if n_int else ca.MX(0, 1)
+        args = [ca.MX.sym(k, *v.shape) for k, v in (("c", part["c"]), ("t", t), ("x", x_fb), ("r", r), ("p", pp),
+                                                      ("u", u_prev), ("i", part["int"]))]
+        ca_, ta, xa, ra, pa, ua, ia = args
+        out = cfn.call([ca_, ta, xa, ra, pa])
+        run_ctrl = ca.Function("controller_tick", args, out)
+        hold_ctrl = ca.Function("controller_hold", args, [ua, ca_, ia])
+        u_new, c_next, ints = ca.Function.if_else("controller_if", run_ctrl, hold_ctrl)(
+            c_fire > 0.5, part["c"], t, x_fb, r, pp, u_prev, part["int"])
+        c_next = c_next if c0.size else ca.MX(0, 1)
+        ints = ints if n_int else ca.MX(0, 1)
         new_parts.update(c=c_next, u=u_new, int=ints)
         new_parts["x"] = plant_step(x, u_new, t)
         log = ca.vertcat(x, u_new, *pre_log, ints, r)

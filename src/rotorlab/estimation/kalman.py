@@ -133,12 +133,18 @@ class _Filter(DelayedMeasurements):
 
     @property
     def nz(self) -> int:
-        return self.nx_hat + self.n * self.n + self.nx_hat * self.depth
+        return self.nx_hat + self.n * self.n + self.nx_hat * self.depth + self.n_extra
+
+    #: size of the filter's own carried state after the buffer (the EKF's held transition)
+    n_extra = 0
 
     def initial_state(self, xhat0) -> np.ndarray:
         x = np.asarray(xhat0, float).reshape(-1)
         buf = np.tile(x, self.depth)
-        return np.concatenate([x, self.P0.reshape(-1, order="F"), buf])
+        return np.concatenate([x, self.P0.reshape(-1, order="F"), buf, self._extra_initial()])
+
+    def _extra_initial(self) -> np.ndarray:
+        return np.zeros(0)
 
     # ----------------------------------------------------------- CasADi pieces used by subclasses
     def _h(self, j, t, x, u, p):
@@ -154,41 +160,71 @@ class _Filter(DelayedMeasurements):
     def full_estimate(self, xs):
         return xs
 
-    def step_function(self) -> ca.Function:
+    def step_function(self, native=None) -> ca.Function:
         """(z, t, u, y, avail, p) -> (z⁺, x̂, P (n×n), NIS per sensor): one predict over the period,
-        then the updates of the sensors whose ``avail`` flag is 1."""
+        then the updates of the sensors whose ``avail`` flag is 1.
+
+        The predict and each sensor's update are SX functions; the step calls them from a small MX
+        graph, each update through a conditional (CasADi ``Function.if_else``), so a sensor without a
+        new reading costs nothing (in SX both branches of an ``if_else`` would be evaluated).
+
+        ``native``: a function applied to each SX building block (the closed loop passes its compiler,
+        so that each block is compiled with the optimisation its own size allows); the MX graph that
+        calls them then stays on the CasADi VM."""
+        if native is not None:
+            return self._build(native)
         if self._fn is None:
             self._fn = self._build()
         return self._fn
 
-    def _build(self) -> ca.Function:
+    def _predict_function(self, native=None) -> ca.Function:
+        """(x, vec P, t, u, p, extra) -> (x⁺, vec P⁺, extra⁺) as one SX function."""
+        m, S, n = self.model, self.sym, self.n
+        xs, P = S.sym("x", self.nx_hat), S.sym("P", n * n)
+        t, u, p, e = S.sym("t"), S.sym("u", m.nu), S.sym("p", m.np), S.sym("e", self.n_extra)
+        x1, P1 = self._predict_expr(xs, ca.reshape(P, n, n), t, u, p)
+        fn = ca.Function(f"{self.kind}_predict", [xs, P, t, u, p, e], [x1, ca.vec(P1), e])
+        return native(fn) if native is not None else fn
+
+    def _update_switch(self, j: int, native=None) -> ca.Function:
+        """(flag, x, x at the sample time, vec P, y_j, t, u, p) -> (x⁺, vec P⁺, NIS): sensor j's update
+        when flag is 1, else (x, vec P, NaN)."""
+        m, S, n = self.model, self.sym, self.n
+        xs, xm, P = S.sym("x", self.nx_hat), S.sym("xm", self.nx_hat), S.sym("P", n * n)
+        y, t, u, p = S.sym("y", len(self.indices[j])), S.sym("t"), S.sym("u", m.nu), S.sym("p", m.np)
+        dx, P_new, nis = self._update_expr(j, xs, xm, ca.reshape(P, n, n), y, t, u, p)
+        args = [xs, xm, P, y, t, u, p]
+        upd = ca.Function(f"{self.kind}_update_{j}", args, [self._apply(xs, dx), ca.vec(P_new), nis])
+        skip = ca.Function(f"{self.kind}_skip_{j}", args, [xs, P, S(np.nan)])
+        if native is not None:
+            upd = native(upd)
+        return ca.Function.if_else(f"{self.kind}_sensor_{j}", upd, skip)
+
+    def _build(self, native=None) -> ca.Function:
         m = self.model
         nxh, n = self.nx_hat, self.n
-        S = self.sym
-        z = S.sym("z", self.nz)
-        t, u, p = S.sym("t"), S.sym("u", m.nu), S.sym("p", m.np)
-        y = S.sym("y", self.suite.ny)
-        avail = S.sym("avail", len(self.sensor_names))
+        z = ca.MX.sym("z", self.nz)
+        t, u, p = ca.MX.sym("t"), ca.MX.sym("u", m.nu), ca.MX.sym("p", m.np)
+        y = ca.MX.sym("y", self.suite.ny)
+        avail = ca.MX.sym("avail", len(self.sensor_names))
         xs = z[:nxh]
-        P = ca.reshape(z[nxh:nxh + n * n], n, n)
+        P = z[nxh:nxh + n * n]
         past = self.past_blocks(z, nxh + n * n, nxh)      # past[k]: k+1 periods ago
-        xs, P = self._predict_expr(xs, P, t - self.period, u, p)
+        o = nxh + n * n + nxh * self.depth
+        xs, P, extra = self._predict_function(native)(xs, P, t - self.period, u, p, z[o:o + self.n_extra])
         nis = []
         for j in range(len(self.sensor_names)):
             d = self.delays[j]
             # the state at the sample time was the estimate after the predict of that step: past[d-1]
             # holds the estimate d periods before the current predict, i.e. at t - d T
             x_meas = self.at_sample(j, xs, past)
-            dx, P_new, nis_j = self._update_expr(j, xs, x_meas, P, y[self.indices[j].tolist()], t - d * self.period,
-                                                 u, p)
-            a = avail[j]
-            xs = ca.if_else(a > 0.5, self._apply(xs, dx), xs)
-            P = ca.if_else(a > 0.5, P_new, P)
-            nis.append(ca.if_else(a > 0.5, nis_j, np.nan))
-        z_next = ca.vertcat(xs, ca.vec(P), *self.rolled(xs, past))
+            xs, P, nis_j = self._update_switch(j, native)(avail[j] > 0.5, xs, x_meas, P, y[self.indices[j].tolist()],
+                                                  t - d * self.period, u, p)
+            nis.append(nis_j)
+        z_next = ca.vertcat(xs, P, *self.rolled(xs, past), extra)
         xhat = self.full_estimate(xs)
-        nis = ca.vertcat(*nis) if nis else S(0, 1)
-        return ca.Function(f"{self.kind}_step", [z, t, u, y, avail, p], [z_next, xhat, ca.vec(P), nis],
+        nis = ca.vertcat(*nis) if nis else ca.MX(0, 1)
+        return ca.Function(f"{self.kind}_step", [z, t, u, y, avail, p], [z_next, xhat, P, nis],
                            ["z", "t", "u", "y", "avail", "p"], ["z_next", "xhat", "P", "nis"])
 
     def _apply(self, xs, dx):
@@ -278,7 +314,7 @@ class KalmanFilter(_Filter):
         return super().initial_state(d)
 
     def full_estimate(self, xs):
-        return self.chart.retract(ca.DM(self.x0), xs)
+        return self.chart.retract_fn(ca.DM(self.x0), xs)
 
     def _apply(self, xs, dx):
         return xs + dx
@@ -345,9 +381,60 @@ class ExtendedKalmanFilter(_NonlinearFilter):
         RK4 steps per period for the state prediction.
     p : parameters of the filter's model.
     keep_coordinates : integrated prescribed coordinates estimated as states (as ``linearize``'s).
+    jacobian_every : int
+        Evaluate A (and the transition F) at every ``jacobian_every``-th step only and propagate P with
+        the held F in between (default 1: every step, the textbook EKF). The graph Jacobian is the
+        largest part of the step (29k of 63k instructions on intermeshing-quadrotor-disc); holding it
+        for a few periods is accurate where A changes slowly against the period (hover). The state
+        is always propagated by the nonlinear model. ``predict`` (one numeric step) always evaluates A.
     """
 
     kind = "ekf"
+
+    def __init__(self, model, suite, *, jacobian_every: int = 1, **kwargs):
+        if not (isinstance(jacobian_every, (int, np.integer)) and jacobian_every >= 1):
+            raise SpecError(f"jacobian_every must be a whole number of filter periods >= 1, got {jacobian_every!r}")
+        super().__init__(model, suite, **kwargs)
+        self.jacobian_every = int(jacobian_every)
+
+    @property
+    def n_extra(self) -> int:
+        """The held transition F (n × n) and the steps since it was evaluated (when jacobian_every > 1)."""
+        return self.n * self.n + 1 if self.jacobian_every > 1 else 0
+
+    def _extra_initial(self) -> np.ndarray:
+        return np.r_[np.eye(self.n).reshape(-1), 0.0] if self.jacobian_every > 1 else np.zeros(0)
+
+    def _transition(self, xs, t, u, p):
+        A = self._jacobian_fn()(t, xs, u, p)
+        AT = A * self.period
+        return ca.DM.eye(self.n) + AT + AT @ AT / 2 + AT @ AT @ AT / 6
+
+    def _predict_function(self, native=None) -> ca.Function:
+        """As the filters' (the same algebra), made of three SX blocks: the transition F (the graph
+        Jacobian), the covariance F P Fᵀ + Q_d and the state propagation; with ``jacobian_every`` > 1,
+        F is evaluated through a conditional only at every ``jacobian_every``-th step."""
+        m, n, S = self.model, self.n, ca.SX
+        xs, Fv, t, u, p = S.sym("x", m.nx), S.sym("F", n * n), S.sym("t"), S.sym("u", m.nu), S.sym("p", m.np)
+        fresh = ca.Function("ekf_transition", [xs, t, u, p, Fv], [ca.vec(self._transition(xs, t, u, p))])
+        held = ca.Function("ekf_transition_held", [xs, t, u, p, Fv], [Fv])
+        Ps, Fs = S.sym("P", n, n), S.sym("F", n, n)
+        cov = ca.Function("ekf_covariance", [Ps, Fs], [ca.vec(Fs @ Ps @ Fs.T + ca.DM(self.Qd))])
+        prop = ca.Function("ekf_propagate", [xs, t, u, p], [self._propagate(xs, t, u, p)])
+        if native is not None:
+            fresh, cov, prop = native(fresh), native(cov), native(prop)
+        X, P, T, U, Pp = (ca.MX.sym(k, *sh) for k, sh in (("x", (m.nx, 1)), ("P", (n * n, 1)), ("t", (1, 1)),
+                                                            ("u", (m.nu, 1)), ("p", (m.np, 1))))
+        E = ca.MX.sym("e", self.n_extra)
+        if self.jacobian_every == 1:
+            F = fresh(X, T, U, Pp, ca.MX.zeros(n * n))
+            E1 = E
+        else:
+            count = E[n * n]
+            F = ca.Function.if_else("ekf_refresh", fresh, held)(count < 0.5, X, T, U, Pp, E[:n * n])
+            E1 = ca.vertcat(F, ca.fmod(count + 1, self.jacobian_every))
+        P1 = cov(ca.reshape(P, n, n), ca.reshape(F, n, n))
+        return ca.Function("ekf_predict", [X, P, T, U, Pp, E], [prop(X, T, U, Pp), P1, E1])
 
     def _jacobian_fn(self) -> ca.Function:
         """A(t, x, u, p) = ∂ξ̇/∂δξ at x: T(x) ∂f(φ(δξ; x))/∂δξ at 0, with T = ∂ψ(x'; x)/∂x' at x' = x."""
@@ -362,9 +449,7 @@ class ExtendedKalmanFilter(_NonlinearFilter):
         return self._A
 
     def _predict_expr(self, xs, P, t, u, p):
-        A = self._jacobian_fn()(t, xs, u, p)
-        AT = A * self.period
-        F = ca.DM.eye(self.n) + AT + AT @ AT / 2 + AT @ AT @ AT / 6
+        F = self._transition(xs, t, u, p)
         return self._propagate(xs, t, u, p), F @ P @ F.T + ca.DM(self.Qd)
 
     def _update_expr(self, j, xs, x_meas, P, y, t, u, p):

@@ -141,6 +141,34 @@ def test_gif_frames_change_over_time(spin_file, tmp_path):
     assert ImageChops.difference(first, last).getbbox() is not None
 
 
+def test_mp4_frames_change_over_time_at_the_playback_rate(spin_file, tmp_path):
+    """MP4 through the ffmpeg of imageio-ffmpeg, read back frame by frame with the same package:
+    1 s of result at --speed 0.5 and 4 fps is 2 s of playback, 9 frames (t = 0, 0.125, ..., 1)."""
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg", reason="MP4 needs rotorlab[video] (imageio-ffmpeg)")
+    out = tmp_path / "spin.mp4"
+    run = CliRunner().invoke(app, ["animate", str(spin_file), "--out", str(out), "--fps", "4", "--speed", "0.5",
+                                   "--camera", "fixed"])
+    assert run.exit_code == 0, run.output
+    reader = imageio_ffmpeg.read_frames(str(out))
+    meta = next(reader)
+    frames = [np.frombuffer(f, np.uint8).reshape(meta["size"][1], meta["size"][0], 3).astype(int) for f in reader]
+    assert len(frames) == 9 and meta["fps"] == pytest.approx(4.0)
+    below_title = [f[meta["size"][1] // 8:] for f in frames]          # the title's clock changes anyway
+    changed = [(np.abs(b - a).sum(axis=2) > 40).mean() for a, b in zip(below_title, below_title[1:])]
+    assert min(changed) > 1e-3, changed          # the body turns by Ω Δt = 0.25 rad between frames
+    assert [p.name for p in tmp_path.iterdir()] == ["spin.mp4"]       # no temporary file left
+
+
+def test_mp4_without_an_encoder_is_one_line_naming_the_extra(spin_file, tmp_path, capsys, monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)         # `import imageio_ffmpeg` fails
+    monkeypatch.setenv("PATH", str(tmp_path))                         # and no ffmpeg on PATH
+    code = run_cli(["animate", str(spin_file), "--out", str(tmp_path / "spin.mp4")])
+    text = " ".join(capsys.readouterr().err.split())
+    assert code == 2 and text.count("error:") == 1 and "rotorlab[video]" in text, text
+    assert list(tmp_path.iterdir()) == []
+
+
 @pytest.mark.parametrize("case", ["other-model", "corrupt", "missing", "suffix", "camera", "fps"])
 def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, capsys):
     src = spin_file
@@ -155,7 +183,7 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
     elif case == "missing":
         src = tmp_path / "nothing.nc"
     elif case == "suffix":
-        out = tmp_path / "movie.mp4"
+        out = tmp_path / "movie.avi"
     elif case == "camera":
         args = ["--camera", "orbit"]
     else:
@@ -166,7 +194,7 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
     text = " ".join(output.split())           # the console wraps one message at its width
     assert text.startswith("error:") and text.count("error:") == 1 and "Traceback" not in text, output
     expected = {"other-model": "spherical-double-pendulum", "corrupt": "bad.nc", "missing": "nothing.nc",
-                "suffix": ".mp4", "camera": "orbit", "fps": "--fps"}[case]
+                "suffix": ".avi", "camera": "orbit", "fps": "--fps"}[case]
     assert expected in text
     if case == "suffix":
         assert not out.exists()
@@ -176,27 +204,65 @@ def test_bad_input_is_one_line_and_leaves_no_file(case, spin_file, tmp_path, cap
         {"keep.html", *(["bad.nc"] if case == "corrupt" else [])})
 
 
-def test_headless_chromium_draws_the_scene(spin_file, tmp_path):
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser is None:
-        pytest.skip("chromium is not installed (apt-get install chromium): browser check not run")
-    from PIL import Image
+def _bending_page(tmp_path) -> Path:
+    """A page of one beam on a body at rest whose tip bends down by 0, 0.2, 0.4 m over three frames."""
+    from rotorlab.analysis.display_geometry import Shape
+    from rotorlab.analysis.poses import BodyPoses
+    from rotorlab.plots.animation import scene_data, write_html
+    beam = Shape("arm", "beam", (0.5, 0.0, 0.0), tuple(map(tuple, np.eye(3))), (1.0, 0.05, 0.05))
+    poses = BodyPoses(np.array([0.0, 0.5, 1.0]), ["arm"], np.zeros((3, 1, 3)), np.tile(np.eye(3), (3, 1, 1, 1)))
+
+    def bend(verts):
+        return np.array([verts + np.outer(verts[:, 0] ** 2, [0.0, 0.0, 0.4 * k]) for k in (0.0, 0.5, 1.0)])
+    return write_html(scene_data([beam], poses, camera="fixed", deformations={0: bend}), tmp_path / "bend.html")
+
+
+def test_animation_page_in_headless_chromium(chromium, spin_file, tmp_path):
+    """The page in a real browser (CDP, tests/browser.py): no console errors; the canvas is drawn;
+    pressing play moves the scene; the slider sets the time shown, to the frame's time."""
+    from browser import Browser
     out = tmp_path / "spin.html"
-    assert CliRunner().invoke(app, ["animate", str(spin_file), "--out", str(out), "--fps", "5"]).exit_code == 0
-
-    def screenshot(moment: float) -> np.ndarray:     # the page opened paused at t = moment (URL #t=...)
-        shot = tmp_path / f"shot{moment}.png"
-        subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", f"--screenshot={shot}",
-                        "--window-size=640,480", "--virtual-time-budget=1000", f"{out.as_uri()}#t={moment}"],
-                       capture_output=True, timeout=60)
-        assert shot.exists()
-        return np.asarray(Image.open(shot).convert("RGB"), dtype=int)[60:]     # below the control bar
-
-    start, later = screenshot(0.0), screenshot(0.6)
+    assert CliRunner().invoke(app, ["animate", str(spin_file), "--out", str(out), "--fps", "10"]).exit_code == 0
+    times = _scene(out.read_text(encoding="utf-8"))["time"]
     background = np.array([0xF4, 0xF6, 0xF8])
-    drawn = np.abs(start - background).sum(axis=2) > 30
-    assert drawn.mean() > 0.005, f"only {drawn.mean():.4%} of the canvas differs from the background"
-    assert (np.abs(start - later).sum(axis=2) > 30).mean() > 0.001      # the body turned by 1.2 rad
+    with Browser(chromium, 640, 480) as page:
+        page.open(out, "#t=0")                   # opens paused at t = 0
+        top = int(page.evaluate("document.getElementById('view').getBoundingClientRect().top")) + 2
+        start = page.screenshot()[top:]
+        drawn = np.abs(start - background).sum(axis=2) > 30
+        assert drawn.mean() > 0.005, f"only {drawn.mean():.4%} of the canvas differs from the background"
+        assert page.evaluate("document.getElementById('clock').textContent") == "t = 0.00 s"
+        page.evaluate("document.getElementById('play').click()")
+        page.evaluate("new Promise(r => { const t0 = performance.now(); (function wait() {"      # until it moves
+                      " if (window.rotorlabScene.frame() > 1 || performance.now() - t0 > 20000) r();"
+                      " else setTimeout(wait, 50); })(); })")
+        later = page.screenshot()[top:]
+        assert page.evaluate("window.rotorlabScene.frame()") > 1
+        assert (np.abs(start - later).sum(axis=2) > 30).mean() > 0.001     # the body turned
+        for k in (3, 7, len(times) - 1):          # the slider picks frame k: the clock shows its time
+            shown = page.evaluate(f"(() => {{ const s = document.getElementById('slider'); s.value = '{k}';"
+                                  "s.dispatchEvent(new Event('input')); "
+                                  "return document.getElementById('clock').textContent; })()")
+            assert shown == f"t = {times[k]:.2f} s"                  # a 1 s run: 2 decimals
+        assert page.errors == []
+        # a mesh with vertices per frame (a bending beam on a body at rest): the page draws the frames
+        page.open(_bending_page(tmp_path), "#t=0")
+        still = page.screenshot()[top:]
+        page.evaluate("window.rotorlabScene.setFrame(2)")
+        bent = page.screenshot()[top:]
+        assert (np.abs(still - bent).sum(axis=2) > 30).mean() > 0.001
+        assert page.errors == []
+        page.evaluate("console.error('the check sees console errors')")      # the detector itself works
+        page.evaluate("1")
+        assert page.errors == ["the check sees console errors"]
+
+
+def test_missing_chromium_without_root_is_a_skip_that_says_why(monkeypatch):
+    import browser
+    monkeypatch.setattr(browser, "_which", lambda: None)
+    monkeypatch.setattr(browser.os, "geteuid", lambda: 1000)
+    assert browser.find_chromium() is None
+    assert "needs root and apt-get" in browser.MISSING_REASON and "apt-get install -y chromium" in browser.MISSING_REASON
 
 
 def _with_geometry(tmp_path, geometry: str):

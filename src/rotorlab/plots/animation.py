@@ -1,5 +1,6 @@
 """3-D animations of a result: a self-contained HTML page (canvas-2D renderer in embedded JavaScript,
-no network) or a GIF (matplotlib's Pillow writer).
+no network), a GIF (matplotlib's Pillow writer) or an MP4 (matplotlib's ffmpeg writer, with the
+ffmpeg of the ``imageio-ffmpeg`` wheel).
 
 Data: the shapes of ``rotorlab.analysis.display_geometry`` in body axes, moved by the body poses of
 ``rotorlab.analysis.poses`` (world NED frame). Drawn with "up" = −z_NED: display axes (x, −y, −z).
@@ -8,6 +9,7 @@ Data: the shapes of ``rotorlab.analysis.display_geometry`` in body axes, moved b
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -16,11 +18,13 @@ from ..analysis.display_geometry import Shape
 from ..analysis.poses import BodyPoses
 from ..errors import SpecError
 
-__all__ = ["scene_data", "write_html", "write_gif", "write_animation", "animate_result", "SUFFIXES"]
+__all__ = ["scene_data", "html_page", "write_html", "write_gif", "write_mp4", "write_animation", "ffmpeg_executable",
+           "animate_result", "animate_mode", "SUFFIXES"]
 
-SUFFIXES = (".html", ".gif")
+SUFFIXES = (".html", ".gif", ".mp4")
 _COLORS = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d"]
 _DISC_SEGMENTS = 32
+_BEAM_SEGMENTS = 12
 
 
 def _shape_mesh(shape: Shape) -> tuple[np.ndarray, list[list[int]]]:
@@ -41,6 +45,14 @@ def _shape_mesh(shape: Shape) -> tuple[np.ndarray, list[list[int]]]:
                  for k in range(len(rings) - 1) for i in range(n)]
         if shape.kind == "cylinder":
             faces += [list(range(n))[::-1], list(range(n, 2 * n))]
+    elif shape.kind == "beam":            # a square tube in _BEAM_SEGMENTS segments along x
+        L, w, h = shape.size
+        xs = np.linspace(-0.5 * L, 0.5 * L, _BEAM_SEGMENTS + 1)
+        corners = [(-0.5 * w, -0.5 * h), (0.5 * w, -0.5 * h), (0.5 * w, 0.5 * h), (-0.5 * w, 0.5 * h)]
+        local = np.array([[x, y, z] for x in xs for y, z in corners])
+        faces = [[4 * k + i, 4 * k + (i + 1) % 4, 4 * (k + 1) + (i + 1) % 4, 4 * (k + 1) + i]
+                 for k in range(_BEAM_SEGMENTS) for i in range(4)]
+        faces += [[3, 2, 1, 0], [4 * _BEAM_SEGMENTS + i for i in range(4)]]
     elif shape.kind == "disc":
         a = np.linspace(0.0, 2 * np.pi, _DISC_SEGMENTS, endpoint=False)
         local = np.column_stack([shape.size[0] * np.cos(a), shape.size[0] * np.sin(a), np.zeros_like(a)])
@@ -53,21 +65,33 @@ def _shape_mesh(shape: Shape) -> tuple[np.ndarray, list[list[int]]]:
 
 
 def scene_data(shapes: list[Shape], poses: BodyPoses, title: str = "", camera: str = "follow",
-               speed: float = 1.0, fps: float = 25.0, trail_body: str | None = None) -> dict:
-    """The JSON-able scene: meshes in body axes, per-frame body poses, trail and settings."""
+               speed: float = 1.0, fps: float = 25.0, trail_body: str | None = None,
+               deformations: dict | None = None) -> dict:
+    """The JSON-able scene: meshes in body axes, per-frame body poses, trail and settings.
+    ``deformations`` maps a shape's index to a function of its body-axis vertices (nv, 3) giving
+    them at every frame (N, nv, 3) (:func:`rotorlab.analysis.deformation.shape_deformations`);
+    such a mesh carries its vertices per frame (``frames``)."""
     if camera not in ("follow", "fixed"):
         raise SpecError(f"--camera {camera!r}: use follow or fixed")
     index = {b: k for k, b in enumerate(poses.bodies)}
     meshes = []
     extent = 0.0
-    for s in shapes:
+    deformations = deformations or {}
+    for k, s in enumerate(shapes):
         if s.body not in index:
             raise SpecError(f"geometry on unknown body {s.body!r}; bodies: {', '.join(poses.bodies)}")
         verts, faces = _shape_mesh(s)
         extent = max(extent, float(np.abs(verts).max(initial=0.0)))
-        meshes.append({"body": index[s.body], "verts": np.round(verts, 5).tolist(), "faces": faces,
-                       "color": s.color or ("#bbbbbb" if s.kind == "disc" else _COLORS[index[s.body] % len(_COLORS)]),
-                       "alpha": 0.35 if s.kind == "disc" else 1.0, "name": s.source})
+        mesh = {"body": index[s.body], "verts": np.round(verts, 5).tolist(), "faces": faces,
+                "color": s.color or ("#bbbbbb" if s.kind == "disc" else _COLORS[index[s.body] % len(_COLORS)]),
+                "alpha": 0.35 if s.kind == "disc" else 1.0, "name": s.source}
+        if k in deformations:
+            frames = np.asarray(deformations[k](verts), float)
+            if frames.shape != (len(poses.time), *verts.shape):
+                raise SpecError(f"deformation of shape {k} ({s.source}): {frames.shape} vertices, expected "
+                                f"{(len(poses.time), *verts.shape)}")
+            mesh["frames"] = np.round(frames, 5).tolist()
+        meshes.append(mesh)
     trail = index.get(trail_body, 0) if trail_body else 0
     pos = poses.positions
     extent = max(extent + float(np.abs(pos - pos[:, trail:trail + 1]).max(initial=0.0)), 0.1)
@@ -76,7 +100,15 @@ def scene_data(shapes: list[Shape], poses: BodyPoses, title: str = "", camera: s
             "time": np.round(poses.time, 6).tolist(),
             "pos": np.round(pos, 5).tolist(),
             "rot": np.round(poses.rotations.reshape(pos.shape[0], pos.shape[1], 9), 6).tolist(),
-            "extent": round(extent, 5)}
+            "extent": round(extent, 5), "clock_digits": clock_digits(poses.time)}
+
+
+def clock_digits(time) -> int:
+    """Decimals of the clock: 2, or more for a short span (a mode's period), so that one hundredth of
+    the span is shown (the clock of a 6 ms period counts in 0.1 ms)."""
+    time = np.asarray(time, float)
+    span = float(time[-1] - time[0]) if time.size > 1 else 0.0
+    return 2 if not span > 0 else int(min(9, max(2, np.ceil(-np.log10(span / 100.0) - 1e-9))))
 
 
 def _atomic_write(path: Path, write) -> Path:
@@ -89,11 +121,17 @@ def _atomic_write(path: Path, write) -> Path:
     return path
 
 
-def write_html(scene: dict, out: str | Path) -> Path:
-    """One self-contained HTML file (data and renderer inline, no external resources)."""
+def html_page(scene: dict) -> str:
+    """The self-contained HTML page of ``scene`` as text (data and renderer inline, no external
+    resources), e.g. for an ``<iframe srcdoc>`` of a report."""
     data = json.dumps(scene, separators=(",", ":")).replace("</", "<\\/")
     title = (scene.get("title") or "rotorlab animation").replace("&", "&amp;").replace("<", "&lt;")
-    html = _HTML.replace("__TITLE__", title).replace("__DATA__", data).replace("__SCRIPT__", _SCRIPT)
+    return _HTML.replace("__TITLE__", title).replace("__DATA__", data).replace("__SCRIPT__", _SCRIPT)
+
+
+def write_html(scene: dict, out: str | Path) -> Path:
+    """One self-contained HTML file (:func:`html_page`), written atomically."""
+    html = html_page(scene)
     return _atomic_write(Path(out), lambda p: p.write_text(html, encoding="utf-8"))
 
 
@@ -105,74 +143,169 @@ def _world_faces(scene: dict, frame: int) -> list[tuple[np.ndarray, str, float]]
         b = mesh["body"]
         R = np.asarray(scene["rot"][frame][b]).reshape(3, 3)
         p = np.asarray(scene["pos"][frame][b])
-        verts = (np.asarray(mesh["verts"]) @ R.T + p) * flip
+        body = mesh["frames"][frame] if "frames" in mesh else mesh["verts"]
+        verts = (np.asarray(body) @ R.T + p) * flip
         for f in mesh["faces"]:
             out.append((verts[f], mesh["color"], mesh["alpha"]))
     return out
 
 
-def write_gif(scene: dict, out: str | Path, dpi: int = 80) -> Path:
-    """An animated GIF of the scene (matplotlib 3-D axes, Pillow writer)."""
-    from matplotlib import animation
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+def ffmpeg_executable() -> str:
+    """The ffmpeg binary: the one the ``imageio-ffmpeg`` wheel ships (``pip install 'rotorlab[video]'``),
+    else an ``ffmpeg`` on PATH."""
+    try:
+        import imageio_ffmpeg
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except (ImportError, RuntimeError):
+        pass
+    found = shutil.which("ffmpeg")
+    if found is None:
+        raise SpecError("MP4 output needs ffmpeg: pip install 'rotorlab[video]' (imageio-ffmpeg ships one) "
+                        "or put ffmpeg on PATH")
+    return found
+
+
+def playback_fps(scene: dict) -> float:
+    """Frames per second of a GIF/MP4: the scene's ``fps``, or fewer when the result has fewer samples
+    than frames, so that one second of playback is always ``speed`` seconds of the result."""
+    steps = np.diff(scene["time"])
+    return scene["fps"] if steps.size == 0 else min(scene["fps"], scene["speed"] / float(np.median(steps)))
+
+
+_AZIMUTH, _ELEVATION = -0.8, 0.45          # the camera of the HTML page when it opens [rad]
+_LIGHT = np.array([0.3, 0.5, 0.81])
+
+
+def _projector(target: np.ndarray, dist: float, size: float):
+    """Perspective projection of display points (..., 3) to pixels (x right, y up) and depth, for the
+    camera on a sphere of radius ``dist`` about ``target`` (the renderer of the HTML page)."""
+    ce, se, ca, sa = np.cos(_ELEVATION), np.sin(_ELEVATION), np.cos(_AZIMUTH), np.sin(_AZIMUTH)
+    eye = target + dist * np.array([ce * ca, ce * sa, se])
+    f = (target - eye) / np.linalg.norm(target - eye)
+    r = np.array([f[1], -f[0], 0.0])
+    r /= np.linalg.norm(r) or 1.0
+    u = np.cross(r, f)
+    scale = 0.9 * size
+
+    near = 0.01 * dist
+
+    def project(P: np.ndarray) -> np.ndarray:
+        """Pixels and depth; points behind the near plane (0.01 dist before the eye) are NaN."""
+        d = np.asarray(P, float) - eye
+        z = d @ f
+        z = np.where(z > near, z, np.nan)
+        q = np.stack([0.5 * size + scale * (d @ r) / z, 0.5 * size + scale * (d @ u) / z, z], axis=-1)
+        far = np.abs(q[..., :2] - 0.5 * size).max(axis=-1) > 20 * size      # far outside the frame
+        q[far] = np.nan
+        return q
+    return project
+
+
+def _shade(color: str, light: float, alpha: float) -> tuple[float, float, float, float]:
+    from matplotlib.colors import to_rgb
+    return (*(light * np.asarray(to_rgb(color))), alpha)
+
+
+def _write_frames(scene: dict, out: Path, make_writer, dpi: int) -> Path:
+    """Draw every frame of ``scene`` and save it through ``make_writer(fps)``: the projection, shading
+    and depth order of the HTML page's renderer (camera at its opening view, following the vehicle
+    or framing the whole path), drawn as 2-D polygons (one draw per frame, artists made once)."""
+    from matplotlib.collections import PolyCollection
 
     from .figure_file import pyplot
     plt = pyplot(True)
     flip = np.array([1.0, -1.0, -1.0])
-    pos = np.asarray(scene["pos"]) * flip
-    trail = pos[:, scene["trail_body"]]
+    trail = np.asarray(scene["pos"])[:, scene["trail_body"]] * flip
     ext = scene["extent"]
-    fig = plt.figure(figsize=(5, 5))
-    ax = fig.add_subplot(projection="3d")
+    size = 5.0 * dpi                                   # pixels of the square frame
+    fig = plt.figure(figsize=(5, 5), dpi=dpi, facecolor="#f4f6f8")
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, size)
+    ax.set_ylim(0, size)
+    ax.set_axis_off()
+    lo, hi = trail.min(axis=0), trail.max(axis=0)
+    fixed_target, fixed_dist = 0.5 * (lo + hi), 3 * ext + 1.5 * float((hi - lo).max(initial=0.0))
+    bodies = PolyCollection([], edgecolors=(0, 0, 0, 0.35), linewidths=0.5, zorder=3)    # over axes and trail
+    ax.add_collection(bodies)
+    (path_line,) = ax.plot([], [], color="#c0392b", lw=1.2, zorder=2)
+    axes = [(ax.plot([], [], color=c, lw=1.5, zorder=1)[0], ax.text(0, 0, n, color=c, fontsize=9, zorder=1))
+            for n, c in (("x", "#d62728"), ("y", "#2ca02c"), ("z", "#1f77b4"))]
+    title = fig.text(0.02, 0.98, "", va="top", fontsize=9)
+    fig.text(0.02, 0.02, f"world axes at the origin: x north, y east, z down, {0.5 * ext:.3g} m long; "
+                         f"camera {scene['camera']}", fontsize=7, color="#555555")
+    digits = scene.get("clock_digits", 2)
 
-    def draw(frame: int):
-        ax.cla()
-        if scene["camera"] == "follow":
-            c = trail[frame]
-            lo, hi = c - ext, c + ext
-        else:
-            lo, hi = trail.min(axis=0) - ext, trail.max(axis=0) + ext
-            half = 0.5 * (hi - lo).max()
-            mid = 0.5 * (hi + lo)
-            lo, hi = mid - half, mid + half
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_zlim(lo[2], hi[2])
-        ax.set_box_aspect((1, 1, 1))
-        ax.set_xlabel("x north [m]")
-        ax.set_ylabel("−y (west) [m]")
-        ax.set_zlabel("−z up [m]")
-        polys = _world_faces(scene, frame)
-        ax.add_collection3d(Poly3DCollection([v for v, _c, _a in polys], facecolors=[c for _v, c, _a in polys],
-                                             alpha=0.8, edgecolors="k", linewidths=0.3))
-        ax.plot(trail[:frame + 1, 0], trail[:frame + 1, 1], trail[:frame + 1, 2], color="C3", lw=1)
-        for k, col in enumerate(("r", "g", "b")):       # world (NED) axes x, y, z at the origin
-            e = np.zeros(3)
-            e[k] = 0.5 * ext
-            e *= flip
-            ax.plot([0, e[0]], [0, e[1]], [0, e[2]], color=col, lw=1.5)
-            ax.text(e[0], e[1], e[2], "xyz"[k], color=col)
-        ax.set_title(f"{scene['title']}  t = {scene['time'][frame]:.2f} s", fontsize=9)
-        return []
+    def draw(frame: int) -> None:
+        project = _projector(trail[frame], 3 * ext, size) if scene["camera"] == "follow" else \
+            _projector(fixed_target, fixed_dist, size)
+        faces = []
+        for verts, color, alpha in _world_faces(scene, frame):
+            q = project(verts)
+            if not np.all(np.isfinite(q)):              # (partly) behind the camera: not drawn
+                continue
+            n = np.cross(verts[1] - verts[0], verts[2] - verts[0])
+            light = 0.55 + 0.45 * abs(float(n @ _LIGHT)) / (float(np.linalg.norm(n)) or 1.0)
+            faces.append((float(q[:, 2].mean()), q[:, :2], _shade(color, light, alpha)))
+        faces.sort(key=lambda item: -item[0])          # far to near: the painter's algorithm
+        bodies.set_verts([q for _d, q, _c in faces])
+        bodies.set_facecolor([c for _d, _q, c in faces])
+        tr = project(trail[:frame + 1])
+        path_line.set_data(tr[:, 0], tr[:, 1])
+        origin = project(np.zeros(3))
+        for k, (line, label) in enumerate(axes):
+            tip = np.zeros(3)
+            tip[k] = 0.5 * ext
+            q = project(tip * flip)
+            shown = bool(np.all(np.isfinite(origin)) and np.all(np.isfinite(q)))
+            line.set_data([origin[0], q[0]] if shown else [], [origin[1], q[1]] if shown else [])
+            label.set_visible(shown)
+            if shown:
+                label.set_position((q[0] + 3, q[1] + 3))
+        title.set_text(f"{scene['title']}  t = {scene['time'][frame]:.{digits}f} s")
 
-    anim = animation.FuncAnimation(fig, draw, frames=len(scene["time"]), blit=False)
-    # frames are 1/fps apart in playback unless the result has fewer samples than frames
-    steps = np.diff(scene["time"])
-    fps = scene["fps"] if steps.size == 0 else min(scene["fps"], scene["speed"] / float(np.median(steps)))
+    def save(tmp: Path) -> None:
+        writer = make_writer(playback_fps(scene))
+        with writer.saving(fig, str(tmp), dpi):
+            for frame in range(len(scene["time"])):
+                draw(frame)
+                writer.grab_frame(facecolor=fig.get_facecolor())
+
     try:
-        _atomic_write(Path(out), lambda p: anim.save(p, writer=animation.PillowWriter(fps=fps), dpi=dpi))
+        _atomic_write(out, save)
     finally:
         plt.close(fig)
-    return Path(out)
+    return out
+
+
+def write_gif(scene: dict, out: str | Path, dpi: int = 80) -> Path:
+    """An animated GIF of the scene (400×400 pixels at the default dpi; matplotlib, Pillow writer)."""
+    from matplotlib import animation
+    return _write_frames(scene, Path(out), lambda fps: animation.PillowWriter(fps=fps), dpi)
+
+
+def write_mp4(scene: dict, out: str | Path, dpi: int = 80) -> Path:
+    """An H.264 MP4 of the scene (matplotlib, the ffmpeg of :func:`ffmpeg_executable`; 400×400 pixels
+    at the default dpi, yuv420p so that common players open it)."""
+    import matplotlib
+    from matplotlib import animation
+    exe = ffmpeg_executable()
+
+    def writer(fps: float):
+        matplotlib.rcParams["animation.ffmpeg_path"] = exe
+        return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+
+    return _write_frames(scene, Path(out), writer, dpi)
 
 
 def write_animation(scene: dict, out: str | Path) -> Path:
-    """HTML or GIF by the suffix of ``out``."""
+    """HTML, GIF or MP4 by the suffix of ``out``."""
     suffix = Path(out).suffix.lower()
     if suffix == ".html":
         return write_html(scene, out)
     if suffix == ".gif":
         return write_gif(scene, out)
+    if suffix == ".mp4":
+        return write_mp4(scene, out)
     raise SpecError(f"--out {out}: unsupported animation format {suffix!r}; use {' or '.join(SUFFIXES)}")
 
 
@@ -237,15 +370,16 @@ _SCRIPT = r"""
     const scale = 0.9 * Math.min(canvas.width, canvas.height);
     return function (p) {
       const d = [p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]];
-      const z = Math.max(d[0] * f[0] + d[1] * f[1] + d[2] * f[2], 1e-6);
+      const zf = d[0] * f[0] + d[1] * f[1] + d[2] * f[2], z = Math.max(zf, 1e-6);
       const x = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
       const y = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
-      return [canvas.width / 2 + scale * x / z, canvas.height / 2 - scale * y / z, z];
+      // the 4th entry: in front of the near plane (points behind the camera are not drawn)
+      return [canvas.width / 2 + scale * x / z, canvas.height / 2 - scale * y / z, z, zf > 0.01 * dist];
     };
   }
   function world(mesh, k) {
     const R = S.rot[k][mesh.body], p = S.pos[k][mesh.body];
-    return mesh.verts.map(function (v) {
+    return (mesh.frames ? mesh.frames[k] : mesh.verts).map(function (v) {
       return disp([R[0] * v[0] + R[1] * v[1] + R[2] * v[2] + p[0],
                    R[3] * v[0] + R[4] * v[1] + R[5] * v[2] + p[1],
                    R[6] * v[0] + R[7] * v[1] + R[8] * v[2] + p[2]]);
@@ -258,6 +392,7 @@ _SCRIPT = r"""
   }
   function line(P, a, b, color, width) {
     const A = P(a), B = P(b);
+    if (!A[3] || !B[3]) return;
     ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
     ctx.moveTo(A[0], A[1]); ctx.lineTo(B[0], B[1]); ctx.stroke();
   }
@@ -268,10 +403,16 @@ _SCRIPT = r"""
     // the world (NED) axes at the origin: x north red, y east green, z down blue
     [[[L, 0, 0], "#d62728", "x"], [[0, L, 0], "#2ca02c", "y"], [[0, 0, L], "#1f77b4", "z"]].forEach(function (a) {
       const tip = disp(a[0]); line(P, o, tip, a[1], 2);
-      const q = P(tip); ctx.fillStyle = a[1]; ctx.font = "14px sans-serif"; ctx.fillText(a[2], q[0] + 3, q[1] - 3);
+      const q = P(tip); if (!q[3]) return; ctx.fillStyle = a[1]; ctx.font = "14px sans-serif"; ctx.fillText(a[2], q[0] + 3, q[1] - 3);
     });
     ctx.strokeStyle = "#c0392b"; ctx.lineWidth = 1.5; ctx.beginPath();
-    for (let k = 0; k <= frame; k++) { const q = P(trailAll[k]); if (k) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]); }
+    let pen = false;
+    for (let k = 0; k <= frame; k++) {
+      const q = P(trailAll[k]);
+      if (!q[3]) { pen = false; continue; }
+      if (pen) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]);
+      pen = true;
+    }
     ctx.stroke();
     const polys = [];
     S.meshes.forEach(function (m) {
@@ -284,6 +425,7 @@ _SCRIPT = r"""
         const nl = Math.hypot(nrm[0], nrm[1], nrm[2]) || 1;
         const light = 0.55 + 0.45 * Math.abs((0.3 * nrm[0] + 0.5 * nrm[1] + 0.81 * nrm[2]) / nl);
         const proj = pts.map(P);
+        if (!proj.every(function (q) { return q[3]; })) return;
         let depth = 0; proj.forEach(function (q) { depth += q[2]; });
         polys.push({ proj: proj, depth: depth / proj.length, color: shade(m.color, light), alpha: m.alpha });
       });
@@ -294,7 +436,7 @@ _SCRIPT = r"""
       poly.proj.forEach(function (q, i) { if (i) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]); });
       ctx.closePath(); ctx.fill(); ctx.globalAlpha = 1; ctx.strokeStyle = "rgba(0,0,0,0.35)"; ctx.lineWidth = 0.5; ctx.stroke();
     });
-    clock.textContent = "t = " + S.time[frame].toFixed(2) + " s";
+    clock.textContent = "t = " + S.time[frame].toFixed(S.clock_digits || 2) + " s";
     slider.value = String(frame);
   }
   // playback by simulated time (speed x wall time), so that uneven frame spacing plays true to time
@@ -304,8 +446,9 @@ _SCRIPT = r"""
       const span = S.time[n - 1] - S.time[0];
       if (acc > span) { acc = 0; frame = 0; }
       while (frame < n - 1 && S.time[frame + 1] - S.time[0] <= acc) frame++;
+      draw();                       // paused: drawn only when something changes (no idle CPU)
     }
-    last = now; draw(); window.requestAnimationFrame(tick);
+    last = now; window.requestAnimationFrame(tick);
   }
   button.addEventListener("click", function () {
     playing = !playing; button.textContent = playing ? "pause" : "play"; acc = S.time[frame] - S.time[0];
@@ -338,15 +481,39 @@ def animate_result(model, result, out: str | Path, *, speed: float = 1.0, fps: f
                    camera: str = "follow") -> Path:
     """Write the animation of ``result`` (a run of ``model``) to ``out`` (.html or .gif): the bodies
     at ``fps`` frames per second of playback, ``speed`` times real time."""
+    from ..analysis.deformation import shape_deformations
     from ..analysis.display_geometry import display_geometry
-    from ..analysis.poses import body_poses, frame_times
+    from ..analysis.poses import frame_states, frame_times, poses_at
     if Path(out).suffix.lower() not in SUFFIXES:
         raise SpecError(f"--out {out}: unsupported animation format {Path(out).suffix!r}; use {' or '.join(SUFFIXES)}")
     if camera not in ("follow", "fixed"):
         raise SpecError(f"--camera {camera!r}: use follow or fixed")
     if len(result) == 0:
         raise SpecError("the result has no samples to animate")
-    poses = body_poses(model, result, frame_times(result.time, fps, speed))
-    shapes = display_geometry(model.spec, result.metadata.get("parameters"))
-    scene = scene_data(shapes, poses, title=f"{model.name}", camera=camera, speed=speed, fps=fps)
+    t, X, U, p = frame_states(model, result, frame_times(result.time, fps, speed))
+    poses = poses_at(model, t, X, U, p)
+    shapes = display_geometry(model.spec, dict(zip(model.parameter_names, np.asarray(p, float).tolist())))
+    scene = scene_data(shapes, poses, title=f"{model.name}", camera=camera, speed=speed, fps=fps,
+                       deformations=shape_deformations(model, shapes, t, X, U, p))
+    return write_animation(scene, out)
+
+
+def animate_mode(model, motion, out: str | Path, *, playback_period: float = 2.0) -> Path:
+    """Write the animation of a mode (:func:`rotorlab.analysis.mode_shapes.mode_motion`) to ``out``:
+    one period of the mode, played in ``playback_period`` seconds, looped, fixed camera; the clock
+    shows the time within the period."""
+    from ..analysis.deformation import shape_deformations
+    from ..analysis.display_geometry import display_geometry
+    if Path(out).suffix.lower() not in SUFFIXES:
+        raise SpecError(f"--out {out}: unsupported animation format {Path(out).suffix!r}; use {' or '.join(SUFFIXES)}")
+    m = motion.mode
+    zeta = 0.0 if m.stability == "neutral" else m.damping_ratio
+    kind = (f"f = {m.damped_frequency / (2 * np.pi):.4g} Hz, ζ = {zeta:.3g}" if m.pair
+            else f"real, λ = {m.eigenvalue.real:.4g} 1/s")
+    title = f"{model.name} mode {motion.index}: {kind} (largest displacement {motion.displacement:.3g} m)"
+    speed = motion.period / playback_period
+    fps = (motion.time.size - 1) / playback_period
+    shapes = display_geometry(model.spec, dict(zip(model.parameter_names, np.asarray(motion.p, float).tolist())))
+    scene = scene_data(shapes, motion.poses, title=title, camera="fixed", speed=speed, fps=fps,
+                       deformations=shape_deformations(model, shapes, motion.time, motion.X, motion.U, motion.p))
     return write_animation(scene, out)

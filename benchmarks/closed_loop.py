@@ -4,7 +4,10 @@ Targets on the 2-core machine: LQR + EKF on intermeshing-quadrotor-disc >= 100x 
 at 50 Hz >= 5x real time. The real-time factor is simulated time / loop time (the one-off graph
 building and compilation are printed apart). Run by hand:
 
-    PYTHONPATH=src python benchmarks/closed_loop.py [--quick] [--scenarios NAME ...]
+    PYTHONPATH=src python benchmarks/closed_loop.py [--quick] [--scenarios NAME ...] [--seed003]
+
+``--seed003`` adds seed 003's PID scenarios on single-rotor-helicopter and mars-helicopter at their
+full 20 s (the helicopter's RK4 step stays on the CasADi VM: about 13 s of CPU per 20 s flight).
 """
 
 from __future__ import annotations
@@ -99,7 +102,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="Shorter flights (1 s; MPC 0.5 s)")
     ap.add_argument("--scenarios", nargs="*", default=["im-lqr-ekf", "im-mpc-ekf", "im-rate-feedback"])
+    ap.add_argument("--seed003", action="store_true", help="Also the 20 s seed-003 PID flights (helicopter, Mars)")
     args = ap.parse_args()
+    if args.seed003:
+        args.scenarios += ["srh-pid-complementary", "mars-pid-complementary"]
     duration = 1.0 if args.quick else None
     print("filter step cost (compiled, one predict + all updates), intermeshing-quadrotor-disc:")
     for label, us in filter_costs():

@@ -113,20 +113,22 @@ def test_sensor_error_model_bias_scale_quantisation_saturation_and_latency(body)
     ctrl = LQR(lin, Q=1.0, R=1.0, period=0.02)
     x0 = body.make_state({"base.z": -10.0, "base.wx": 0.02, "base.wy": 0.3, "base.vx": 1.0})
     run = fly(body, 1.0, controller=ctrl, sensors=sensors, x0=x0, compiled=False, dt=0.01)
-    t, T0 = run.time, run.metadata["tick"]
+    t, T0 = run.time[:-1], run.metadata["tick"]       # the last sample (t = 1 s, the end) has no reading
+    assert run.time[-1] == pytest.approx(1.0) and np.isnan(run["meas.gyro.x"][-1])
     for axis, b, i in (("x", 0.01, "base.wx"), ("y", -0.02, "base.wy")):
         # the reading at tick k is the one sampled at the last 50 Hz sample time <= t_k
         k = (np.floor(t / 0.02 + 1e-9) * 0.02 / T0).round().astype(int)
         w = run[i][k]
         expected = np.clip(0.004 * np.round((1.1 * w + b) / 0.004), -0.05, 0.05)
-        assert np.allclose(run[f"meas.gyro.{axis}"], expected, atol=1e-12)
-    assert np.max(np.abs(run["meas.gyro.y"])) == pytest.approx(0.05)      # saturated at the start
+        assert np.allclose(run[f"meas.gyro.{axis}"][:-1], expected, atol=1e-12)
+    assert np.nanmax(np.abs(run["meas.gyro.y"])) == pytest.approx(0.05)      # saturated at the start
     late = t >= 0.1
     sample_tick = (np.floor((t[late] - 0.1) / 0.1 + 1e-9) * 0.1 / T0).round().astype(int)
-    assert np.allclose(run["meas.gps.n"][late], run["base.x"][sample_tick], atol=1e-12)
+    assert np.allclose(run["meas.gps.n"][:-1][late], run["base.x"][sample_tick], atol=1e-12)
     noisy = [{**sensors[1], "noise_std": 0.5, "bias_std": 1.0, "bias_walk": 0.1}]
     a, b2, c = (fly(body, 0.5, controller=ctrl, sensors=noisy, x0=x0, compiled=False, dt=0.01, seed=s) for s in (3, 3, 4))
-    assert np.array_equal(a["meas.gps.n"], b2["meas.gps.n"]) and not np.allclose(a["meas.gps.n"], c["meas.gps.n"])
+    assert np.array_equal(a["meas.gps.n"], b2["meas.gps.n"], equal_nan=True)
+    assert not np.allclose(a["meas.gps.n"][:-1], c["meas.gps.n"][:-1])
 
 
 def test_sensor_on_unknown_body_or_point_is_a_clear_error(body):
@@ -307,3 +309,25 @@ def test_delayed_gps_is_compared_with_the_estimate_of_its_sample_time(slider):
             assert worst_err < 1e-12 and worst_nis < 1e-18
         else:
             assert worst_nis > 0.3**2 / 0.01**2 * 0.5              # (0.3 m)² / σ², P ≈ 0
+
+
+def test_ekf_with_a_held_jacobian_is_exact_for_a_constant_jacobian(slider):
+    """``jacobian_every = 5``: on the cart (A constant) the held transition is the fresh one, so the
+    filter equals the every-step EKF step for step (driven by hand with the same readings, one sensor
+    every other step); a period count below 1 is refused."""
+    model, _lin = slider
+    suite = _slider_suite(model)
+    ref = ExtendedKalmanFilter(model, suite, period=0.1, Q=[0.0, 0.04], P0=1.0)
+    held = ExtendedKalmanFilter(model, suite, period=0.1, Q=[0.0, 0.04], P0=1.0, jacobian_every=5)
+    assert held.n_extra == 2 * 2 + 1 and ref.n_extra == 0
+    rng = np.random.default_rng(8)
+    za, zb = ref.initial_state(np.array([0.5, 0.0])), held.initial_state(np.array([0.5, 0.0]))
+    for k in range(1, 13):
+        y = np.r_[0.1 * k + rng.normal(0, 0.3), 0.0, 0.0, 1.0, 0.0, 0.0, rng.normal(0, 0.3)]
+        outs = [[np.asarray(v).reshape(-1) for v in f.step_function()(z, 0.1 * k, [0.5], y, [1.0, float(k % 2)], f.p)]
+                for f, z in ((ref, za), (held, zb))]
+        za, zb = outs[0][0], outs[1][0]
+        for a, b in zip(outs[0][1:], outs[1][1:]):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-14, equal_nan=True)
+    with pytest.raises(SpecError, match="jacobian_every must be a whole number"):
+        ExtendedKalmanFilter(model, suite, period=0.1, Q=0.1, P0=1.0, jacobian_every=0)

@@ -30,7 +30,11 @@ tick, at its own rate (MPC is one).
 Everything lands in a :class:`ClosedLoopResult` (a :class:`~rotorlab.sim.Result`): truth (state
 names), commands ``input.*``, measurements as delivered ``meas.*``, estimates ``est.*``, standard
 deviations ``std.*`` (√diag P, reduced states), innovation tests ``nis.<sensor>``, ``nees``,
-references ``ref.*`` and controller internals ``ctrl.*``, one sample per tick.
+references ``ref.*`` and controller internals ``ctrl.*``, one sample per tick t_k (the values at its
+start) and one at the end, t₀ + N T₀ (N = ⌈duration / T₀⌉ ticks, so t_end = t₀ + duration when the
+duration is a whole number of ticks): the true state there, the commands, estimates, standard deviations
+and internals held from the last tick, the reference at t_end, and NaN for the measurements, NIS and
+NEES (nothing is sampled there). A run that diverged or stopped ends at its last tick.
 """
 
 from __future__ import annotations
@@ -44,7 +48,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ControlError, SpecError
-from ..sim.compiled import compile_function
+from ..sim.compiled import compile_function, source_size
 from ..sim.inputs import Tabulated
 from ..sim.result import Result
 from ..sim.runge_kutta import rk_step_function
@@ -55,22 +59,6 @@ __all__ = ["fly", "ClosedLoopResult", "PythonController"]
 _CHUNK = 500
 _FUSE_LIMIT = 400_000          # bytes of generated C below which the whole loop is compiled as one function
 _BLOCK_LIMIT = 2_500_000       # bytes of C above which a block stays on the VM (compiled=None; gcc -O0 region)
-
-
-def _source_size(fn: ca.Function) -> int:
-    """Size of the C code CasADi generates for ``fn`` [bytes]."""
-    import os
-    import tempfile
-    with tempfile.TemporaryDirectory() as tmp:
-        cwd = os.getcwd()
-        try:
-            os.chdir(tmp)
-            gen = ca.CodeGenerator("size.c", {"with_header": False})
-            gen.add(fn)
-            gen.generate()
-            return os.path.getsize("size.c")
-        finally:
-            os.chdir(cwd)
 
 
 class PythonController:
@@ -338,7 +326,8 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         prev = np.concatenate([[-1], ticks[:-1]])
         before = np.where(prev[:, None] >= 0, count[np.maximum(prev, 0)], 0)
         avail[ticks] = (count[ticks] - before) > 0
-    R = _reference_matrix(reference, ctrl.reference_names, times)
+    R = _reference_matrix(reference, ctrl.reference_names, np.append(times, times[-1] + T0))
+    R, r_end = R[:-1], R[-1]
 
     # ---- carried state layout Z = [x, bias, held, lines, e, xhat, P, c, u, internals]
     nx, nu = model.nx, model.nu
@@ -372,7 +361,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
     blocks = [rk_step_function(model, "rk4")] + ([suite.ideal] if suite else []) + \
         ([estimator.step_function()] if estimator is not None else []) + \
         ([ctrl.step_function()] if python_ctrl is None else [])
-    fuse = compiled is not False and python_ctrl is None and sum(_source_size(b) for b in blocks) <= _FUSE_LIMIT
+    fuse = compiled is not False and python_ctrl is None and sum(source_size(b) for b in blocks) <= _FUSE_LIMIT
 
     def native(fn: ca.Function) -> ca.Function:
         """The compiled (cached by source digest) version of one building block, or fn on the VM.
@@ -381,7 +370,7 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         -O0 after minutes (the RK4 step of a 48k-operation helicopter graph), barely faster than the VM."""
         if compiled is False or fuse:
             return fn
-        if compiled is None and _source_size(fn) > _BLOCK_LIMIT:
+        if compiled is None and source_size(fn) > _BLOCK_LIMIT:
             native_parts.append(False)
             return fn
         c = compile_function(fn)
@@ -421,25 +410,44 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
     nis = ca.MX(0, 1)
     nees = ca.MX(0, 1)
     if estimator is not None:
-        efn = native(estimator.step_function())
+        if not fuse and compiled is not False and hasattr(estimator, "_update_switch"):
+            efn = estimator.step_function(native)      # its blocks compiled by their own size; its glue on the VM
+        else:
+            efn = native(estimator.step_function())
         p_est = ca.DM(estimator.p) if hasattr(estimator, "p") else ca.DM(pvec)
         e_fire = fl[2 * n_s]
         av = fl[2 * n_s + 2:]
-        res = efn.call([part["e"], t, u_prev, delivered, av, p_est])
-        e_next = ca.if_else(e_fire > 0.5, res[0], part["e"], True)
-        xhat = ca.if_else(e_fire > 0.5, res[1], part["xhat"], True)
-        P = ca.if_else(e_fire > 0.5, res[2], part["P"], True) if ncov else ca.MX(0, 1)
-        nis = ca.if_else(e_fire > 0.5, res[3], ca.DM.nan(len(est_idx), 1), True) if est_idx else ca.MX(0, 1)
-        new_parts.update(e=e_next, xhat=xhat, P=P)
+        # one conditional call (Function.if_else): the estimator and the NEES run only at its ticks. (An MX
+        # if_else(..., short_circuit=True) per output would rebuild each branch from the graph's symbols
+        # and evaluate the estimator once per output.)
+        args = [ca.MX.sym(k, *v.shape) for k, v in (("e", part["e"]), ("t", t), ("u", u_prev), ("y", delivered),
+                                                      ("av", av), ("p", p_est), ("x", x), ("xh", part["xhat"]),
+                                                      ("P", part["P"]))]
+        ea, ta, ua, ya, ava, pa, xa, xha, Pa = args
+        out = efn.call([ea, ta, ua, ya, ava, pa])
+        n_nees = 1 if ncov else 0
         if ncov:
-            from ..estimation.manifold import chart
-            err = chart(model).local_fn(x, xhat)
-            Pm = ca.reshape(P, ncov, ncov)
-            nees = ca.if_else(e_fire > 0.5, ca.dot(err, ca.solve(Pm, err)), ca.DM.nan(1, 1))
+            xs_, xh_, P_ = ca.SX.sym("x", nx), ca.SX.sym("xh", nx), ca.SX.sym("P", ncov * ncov)
+            err = estimator.chart.local_fn(xs_, xh_)
+            nees_fn = native(ca.Function("nees", [xs_, xh_, P_], [ca.dot(err, ca.solve(ca.reshape(P_, ncov, ncov), err))]))
+            nees_out = [nees_fn(xa, out[1], out[2])]
+        else:
+            nees_out = [ca.MX(0, 1)]
+        run_est = ca.Function("estimator_tick", args, [out[0], out[1], out[2], out[3], *nees_out])
+        skip_est = ca.Function("estimator_hold", args, [ea, xha, Pa, ca.DM.nan(len(est_idx), 1),
+                                                        ca.DM.nan(n_nees, 1)])
+        e_next, xhat, P, nis, nees = ca.Function.if_else("estimator_if", run_est, skip_est)(
+            e_fire > 0.5, part["e"], t, u_prev, delivered, av, p_est, x, part["xhat"], part["P"])
+        if not ncov:
+            P = ca.MX(0, 1)
+        if not est_idx:
+            nis = ca.MX(0, 1)
+        new_parts.update(e=e_next, xhat=xhat, P=P)
     else:
         xhat = x
     x_fb = xhat if feedback == "estimate" else x
     pre_log = [logs_meas, xhat, new_parts["P"], nis, nees]
+    n_meas, n_nis, n_nees = (int(v.shape[0]) for v in (logs_meas, nis, nees))
 
     def _assemble(parts_):
         return ca.vertcat(*[parts_[name] for name, _n in sizes])
@@ -457,10 +465,16 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         # 3. controller in the graph
         cfn = native(ctrl.step_function())
         c_fire = fl[2 * n_s + 1]
-        cres = cfn.call([part["c"], t, x_fb, r, pp])
-        u_new = ca.if_else(c_fire > 0.5, cres[0], u_prev, True)
-        c_next = ca.if_else(c_fire > 0.5, cres[1], part["c"], True) if c0.size else ca.MX(0, 1)
-        ints = ca.if_else(c_fire > 0.5, cres[2], part["int"], True) if n_int else ca.MX(0, 1)
+        args = [ca.MX.sym(k, *v.shape) for k, v in (("c", part["c"]), ("t", t), ("x", x_fb), ("r", r), ("p", pp),
+                                                      ("u", u_prev), ("i", part["int"]))]
+        ca_, ta, xa, ra, pa, ua, ia = args
+        out = cfn.call([ca_, ta, xa, ra, pa])
+        run_ctrl = ca.Function("controller_tick", args, out)
+        hold_ctrl = ca.Function("controller_hold", args, [ua, ca_, ia])
+        u_new, c_next, ints = ca.Function.if_else("controller_if", run_ctrl, hold_ctrl)(
+            c_fire > 0.5, part["c"], t, x_fb, r, pp, u_prev, part["int"])
+        c_next = c_next if c0.size else ca.MX(0, 1)
+        ints = ints if n_int else ca.MX(0, 1)
         new_parts.update(c=c_next, u=u_new, int=ints)
         new_parts["x"] = plant_step(x, u_new, t)
         log = ca.vertcat(x, u_new, *pre_log, ints, r)
@@ -561,8 +575,17 @@ def fly(model, duration: float, *, controller, estimator=None, sensors=None, fee
         X_end = Zc[offs["x"]] if not message else None
     run = _time.perf_counter() - run0
     wall = _time.perf_counter() - wall0
+    times_out = times[:done]
+    if not message and logs:
+        # the sample at t_end: the true state there; commands, estimates (and their std) and controller
+        # internals held from the last tick; no measurement, NIS or NEES (NaN); the reference at t_end
+        nan = np.full(n_meas, np.nan)
+        xhat_end = Zc[offs["xhat"]] if estimator is not None else X_end
+        logs.append(np.concatenate([X_end, Zc[offs["u"]], nan, xhat_end, Zc[offs["P"]], np.full(n_nis + n_nees, np.nan),
+                                    Zc[offs["int"]], r_end])[:, None])
+        times_out = np.append(times_out, times[-1] + T0)
     Lall = np.hstack(logs) if logs else np.zeros((0, 0))
-    return _make_result(model, suite, estimator, ctrl, times[:Lall.shape[1]], Lall, ncov, est_idx, pvec, dict(
+    return _make_result(model, suite, estimator, ctrl, times_out, Lall, ncov, est_idx, pvec, dict(
         duration=float(duration), dt=dt, tick=T0, controller=getattr(ctrl, "kind", "?"),
         controller_period=ctrl.period, estimator=getattr(estimator, "kind", "none"),
         estimator_period=getattr(estimator, "period", 0.0), feedback=feedback, seed=int(seed),
@@ -612,8 +635,7 @@ def _make_result(model, suite, estimator, ctrl, times, L, ncov, est_idx, pvec, m
             units[f"est.{joint}.{a}"] = "rad"
             groups["estimate"].append(f"est.{joint}.{a}")
     if ncov:
-        from ..estimation.manifold import chart
-        ch = chart(model)
+        ch = estimator.chart
         block = L[o:o + ncov * ncov] if L.size else np.zeros((ncov * ncov, 0))
         o += ncov * ncov
         diag = block[[i * ncov + i for i in range(ncov)]]

@@ -359,8 +359,14 @@ def _reduced_equations_sympy(model, symbolic_loads: bool, simplify: bool) -> Red
 
     t0 = time.perf_counter()
     load_inputs: list[str] = []
-    if symbolic_loads and model.spec.loads:
-        spec, load_inputs = symbolic_load_spec(model.spec)
+    spec = model.spec
+    if symbolic_loads and spec.loads:
+        spec, load_inputs = symbolic_load_spec(spec)
+    # the seeds' products m^S = H_Sᵀ m^H H_S, f^S = H_Sᵀ(f^H − m^H Ḣ) (seed 001, eqs. 6-7): the recursive
+    # evaluation gives the same values, but its deeper sharing expands into much longer sympy trees
+    if getattr(spec, "mass_matrix", "vtm") != "vtm":
+        spec = spec.model_copy(update={"mass_matrix": "vtm"})
+    if spec is not model.spec:
         model = build_model(spec)
     t = sp.Symbol("t")
     x = [sp.Symbol(n) for n in model.state_names]

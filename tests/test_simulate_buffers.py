@@ -190,7 +190,7 @@ def test_evaluator_buffer_and_fallback_agree():
     X = np.arange(8.0).reshape(2, 4)
     P = np.array([1.0, -2.0, 0.3])
     for fn in (dense, sparse):
-        ev = sim._Evaluator(fn, {2: P})
+        ev = sim.Evaluator(fn, {2: P})
         assert (ev._buf is None) is (fn is sparse)
         out = np.full((4, 3), np.nan)
         ev([T, X], out)
@@ -198,4 +198,4 @@ def test_evaluator_buffer_and_fallback_agree():
         ev([2 * T, X[:, ::-1]], out)                 # rebinding: fresh (here non-contiguous) arrays
         np.testing.assert_array_equal(out, fn(2 * T, X[:, ::-1], P).full().T)
     with pytest.raises(ValueError, match="C-contiguous"):
-        sim._Evaluator(dense, {2: P})([T, X], np.zeros((3, 4)).T)
+        sim.Evaluator(dense, {2: P})([T, X], np.zeros((3, 4)).T)

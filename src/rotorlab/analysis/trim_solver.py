@@ -79,7 +79,7 @@ from ..provenance import provenance
 from ..units import rate_unit
 from .linearization import _operating_state, prescribed_coordinates
 
-__all__ = ["TrimTarget", "OperatingPoint", "TrimResult", "trim"]
+__all__ = ["TrimTarget", "OperatingPoint", "TrimResult", "trim", "driving_inputs"]
 
 
 # ---------------------------------------------------------------------------------------- target
@@ -351,7 +351,7 @@ _BASE_EQUATIONS = {
 
 
 # ------------------------------------------------------------------------------ problem set-up
-def _driving_inputs(spec) -> set[str]:
+def driving_inputs(spec) -> set[str]:
     """Inputs that drive prescribed joint motions (input_rate / input_position signals)."""
     names: set[str] = set()
     for j in spec.joints:
@@ -439,7 +439,7 @@ class _Problem:
         # ---- unknowns
         integrated = set(prescribed_coordinates(model))
         if free_inputs is None:
-            driving = _driving_inputs(model.spec)
+            driving = driving_inputs(model.spec)
             free_inputs = [n for n in names_u if n not in driving]
         else:
             free_inputs = list(free_inputs)

@@ -21,7 +21,7 @@ from ..errors import DimensionError, SpecError, TrimError
 from ..model import as_model
 from ..sim.batch import PARALLELIZATIONS
 from ..sim.dispersion import draw_samples
-from ..sim.evaluation import _Evaluator
+from ..sim.evaluation import Evaluator
 from ..sim.runge_kutta import TABLEAUS, rk_chunk_function, rk_step_function, stage_times
 from .rewards import HoverReward, _BoundFunction
 
@@ -97,8 +97,8 @@ class EnvSetup:
     def _action_names(self, actions) -> list[str]:
         model = self.model
         if actions is None:
-            from ..analysis.trim_solver import _driving_inputs
-            driving = _driving_inputs(model.spec)
+            from ..analysis.trim_solver import driving_inputs
+            driving = driving_inputs(model.spec)
             return [n for n in model.input_names if n not in driving]
         names = [actions] if isinstance(actions, str) else list(actions)
         for n in names:
@@ -128,8 +128,8 @@ class EnvSetup:
         if isinstance(initial_state, str):
             raise SpecError(f"initial_state must be 'trim', 'default', a state (array or mapping) or an operating "
                             f"point, got {initial_state!r}")
-        from ..sim.simulation import _unpack_point
-        x, u, _p = _unpack_point(model, initial_state, None, None)
+        from ..sim.simulation import unpack_point
+        x, u, _p = unpack_point(model, initial_state, None, None)
         x = model.make_state(x) if isinstance(x, Mapping) else model.make_state(base=x)
         return model.normalize_state(x), model.inputs(u)
 
@@ -392,12 +392,12 @@ class _Stepper:
         if n == 1:
             key = (scheme, m)                       # the chunk simulate builds for m steps
             fn, self.native = model.compiled_function(key, lambda: rk_chunk_function(model, m, scheme), setup.compiled)
-            self._eval = _Evaluator(fn, {4: self.h, 5: np.ones(m)})
+            self._eval = Evaluator(fn, {4: self.h, 5: np.ones(m)})
         else:
             key = ("rl-batch", scheme, n, m, parallelization)
             fn, self.native = model.compiled_function(
                 key, lambda: batch_period_function(model, n, m, scheme, parallelization), setup.compiled)
-            self._eval = _Evaluator(fn, {4: self.h})
+            self._eval = Evaluator(fn, {4: self.h})
         self._out = np.empty((m, n, model.nx))
         self._k = self.h * np.arange(m)
         # C-order buffers (step, vehicle, entry) == column-major CasADi inputs: bound without copies

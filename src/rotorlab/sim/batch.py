@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import DimensionError, SpecError
 from ..provenance import provenance
-from .evaluation import _Evaluator
+from .evaluation import Evaluator
 from .inputs import InputSchedule, input_schedule
 from .runge_kutta import TABLEAUS, rk_step_function, stage_times
 
@@ -209,7 +209,7 @@ def simulate_batch(model, duration: float, *, x0=None, inputs=None, parameters=N
     pad = np.arange(Np) % N if Np == N else np.minimum(np.arange(Np), N - 1)
     Pp = P[pad]
     ng = Np // G
-    evaluate = _Evaluator(fn, {3: np.concatenate([np.tile(Pp[j * ng:(j + 1) * ng].reshape(-1), chunk)
+    evaluate = Evaluator(fn, {3: np.concatenate([np.tile(Pp[j * ng:(j + 1) * ng].reshape(-1), chunk)
                                                   for j in range(G)]), 4: h})
     X_keep = np.full((keep_idx.size, N, model.nx), np.nan)
     X_keep[0] = X0

@@ -52,7 +52,7 @@ def _describe(model, x, t, max_state):
 def run_dop853(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, compiled, progress, max_state,
                events=None, attempts: int = ATTEMPTS_PER_CHUNK):
     """(times, X, native, message, stats, event records) of a compiled DOP853 run."""
-    from .evaluation import _Evaluator, _progress
+    from .evaluation import Evaluator, _progress
     if not (rtol > 0 and atol > 0):
         raise SpecError(f"rtol and atol must be positive, got rtol={rtol!r}, atol={atol!r}")
     u = constant_input(schedule, "dop853")
@@ -62,7 +62,7 @@ def run_dop853(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, comp
     t_end = t0 + duration
     fn, native = model.compiled_function(("dop853", attempts), lambda: dop853_chunk_function(model, attempts),
                                          compiled)
-    chunk = _Evaluator(fn, {1: t_end, 2: u, 3: pvec, 4: np.array([rtol, atol])})
+    chunk = Evaluator(fn, {1: t_end, 2: u, 3: pvec, 4: np.array([rtol, atol])})
     xdot = model.functions["xdot"]
 
     def f(t, x):

@@ -8,10 +8,10 @@ import math
 import casadi as ca
 import numpy as np
 
-__all__ = ["_Evaluator", "_check", "_describe_blowup", "_progress"]
+__all__ = ["Evaluator", "_check", "_describe_blowup", "_progress"]
 
 
-class _Evaluator:
+class Evaluator:
     """Evaluate a one-output CasADi function repeatedly on numpy arrays, without conversions.
 
     ``ev(args, out)`` is ``out[...] = fn(*all_args).full().T``: ``args`` are the varying inputs,

@@ -18,12 +18,12 @@ import numpy as np
 from ..errors import IntegrationError, RotorlabWarning, SpecError
 from ..provenance import provenance
 from ..workspace import parameter_vector
-from .evaluation import _check, _describe_blowup, _Evaluator, _progress
+from .evaluation import Evaluator, _check, _describe_blowup, _progress
 from .inputs import input_schedule
 from .result import Result
 from .runge_kutta import TABLEAUS, rk_chunk_function, stage_times
 
-__all__ = ["simulate", "DEFAULT_MAX_STATE"]
+__all__ = ["simulate", "unpack_point", "DEFAULT_MAX_STATE"]
 
 DEFAULT_MAX_STATE = 1e9
 _CHUNK = 2000
@@ -103,7 +103,7 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
     if method in TABLEAUS and dt > duration * (1 + 1e-9):
         raise SpecError(f"dt = {dt:g} s is longer than the run ({duration:g} s)")
     _check_run_memory(model, method, duration, dt, output_dt)
-    x0, inputs, p = _unpack_point(model, x0, inputs, p)
+    x0, inputs, p = unpack_point(model, x0, inputs, p)
     if x0 is None:
         x0 = model.default_state()                 # includes the description's simulation.initial_state
     elif isinstance(x0, dict):
@@ -150,7 +150,7 @@ def simulate(model, duration: float, *, dt: float | None = None, x0=None, inputs
     return result
 
 
-def _unpack_point(model, x0, inputs, p):
+def unpack_point(model, x0, inputs, p):
     """(x0, inputs, p) with a trim result or operating point given as ``x0`` unpacked: its state,
     and its inputs and parameters where those arguments are None. A point of another model is a
     SpecError saying so."""
@@ -213,7 +213,7 @@ def _run_fixed_step(model, scheme, duration, dt, x0, schedule, pvec, t0, output_
     tn = t0 + h * np.arange(n_steps)
     # inputs at every distinct stage time, stacked per step as vec(U[nu x n_c]) (column-major)
     U_all = np.concatenate([schedule(tn + c * h) for c in stage_times(scheme)], axis=1)
-    evaluate = _Evaluator(fn, {3: pvec, 4: h})   # fresh per run; p and h are the same for every step
+    evaluate = Evaluator(fn, {3: pvec, 4: h})   # fresh per run; p and h are the same for every step
     # x0, then every chunk's states written in place: C order (steps, nx) == column-major (nx, steps)
     X_out = np.empty((1 + -(-n_steps // chunk) * chunk, model.nx))
     X_out[0] = x0
@@ -277,7 +277,7 @@ def _run_adaptive(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, c
 
     # zero-copy evaluation (as the fixed-step loop): a Python-level fn(...) call spends ~100 µs in
     # numpy <-> DM conversions, for a right-hand side that costs a few µs compiled
-    rhs = _Evaluator(xdot, {3: pvec})
+    rhs = Evaluator(xdot, {3: pvec})
 
     def fun(t, x):
         return rhs([np.array([t]), x, u_at(t)], np.empty(model.nx))
@@ -285,7 +285,7 @@ def _run_adaptive(model, duration, out_dt, x0, schedule, pvec, t0, rtol, atol, c
     kwargs = {}
     if scheme in ("Radau", "BDF", "LSODA"):
         jac_fn, _ = _compiled(model, ("xdot_jac",), lambda: _jacobian_function(model), compiled)
-        jac_ev = _Evaluator(jac_fn, {3: pvec})
+        jac_ev = Evaluator(jac_fn, {3: pvec})
 
         def jac(t, x):
             # the buffer holds J column-major, i.e. Jᵀ in C order
@@ -350,7 +350,7 @@ def evaluate_outputs(model, times, X, U, pvec, native: bool = True) -> np.ndarra
     chunk = _CHUNK if native else min(n, _CHUNK)     # native: one compiled size for every run length
     fn, _ = _compiled(model, ("outputs", chunk), lambda: model.functions["outputs"].map(chunk),
                       None if native else False)
-    evaluate = _Evaluator(fn, {3: pvec})
+    evaluate = Evaluator(fn, {3: pvec})
     out = np.empty((-(-n // chunk) * chunk, ny))   # C order (N, ny) == column-major (ny, N), written in place
     for start in range(0, n, chunk):
         sl = slice(start, min(n, start + chunk))

@@ -175,8 +175,8 @@ def main_pairs(model, lin, limit: int = _MAX_PAIRS) -> list[tuple[str, str]]:
     pairs: list[tuple[str, str]] = []
     if not rows:
         return pairs
-    from ..analysis.trim_solver import _driving_inputs
-    driving = _driving_inputs(model.spec)
+    from ..analysis.trim_solver import driving_inputs
+    driving = driving_inputs(model.spec)
     scale = float(np.max(np.abs(B[rows]), initial=0.0))
     for j, name in enumerate(lin.input_names):
         col = np.abs(B[rows, j])

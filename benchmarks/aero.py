@@ -11,10 +11,14 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import tempfile
-import time
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_report import us_per_evaluation  # noqa: E402
 
 
 def _rig(inflow: str, mode: str = "disc"):
@@ -36,18 +40,7 @@ def _rig(inflow: str, mode: str = "disc"):
 
 
 def _per_eval(fn, args, n):
-    import casadi as ca
-
-    from rotorlab.sim.compiled import compile_function
-    mapped = compile_function(fn.map(n)) or fn.map(n)
-    dm = [ca.DM(a) for a in args]
-    mapped(*dm)
-    best = float("inf")
-    for _ in range(5):
-        t0 = time.perf_counter()
-        mapped(*dm)
-        best = min(best, time.perf_counter() - t0)
-    return best / n * 1e6, fn.n_instructions()
+    return us_per_evaluation(fn, args, n, compile=True), fn.n_instructions()
 
 
 def main() -> None:

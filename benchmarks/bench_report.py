@@ -32,6 +32,27 @@ def timed(fn, repeat: int = 1):
     return out, best
 
 
+def us_per_evaluation(fn, args, n: int, repeats: int = 5, *, compile: bool = False) -> float:
+    """Best µs per evaluation of ``fn`` mapped over ``n`` columns: ``fn`` a CasADi Function of one
+    evaluation and ``args`` its inputs stacked column-wise (n columns each, or one column for a
+    shared value); with ``compile`` the map is compiled with gcc first (the VM when that fails).
+    One warm call, then the best of ``repeats``."""
+    import casadi as ca
+
+    mapped = fn.map(n)
+    if compile:
+        from rotorlab.sim.compiled import compile_function
+        mapped = compile_function(mapped) or mapped
+    dm = [ca.DM(a) for a in args]
+    mapped(*dm)
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        mapped(*dm)
+        best = min(best, time.perf_counter() - t0)
+    return best / n * 1e6
+
+
 class Table:
     """Rows of (quantity, measured, target, PASS/FAIL/info) and section headings, printed as one table."""
 

@@ -23,28 +23,22 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_report import us_per_evaluation  # noqa: E402
+
 
 def _per_eval(model, n: int, native: bool = True) -> float:
-    import casadi as ca
-
-    from rotorlab.sim.compiled import compile_function
-    fn = model.functions["xdot"]
-    mapped = (compile_function(fn.map(n)) if native else None) or fn.map(n)
-    x = np.tile(model.default_state()[:, None], (1, n))
-    args = [ca.DM.zeros(1, n), ca.DM(x), ca.DM(np.tile(model.inputs()[:, None], (1, n))),
-            ca.DM(np.tile(model.parameters()[:, None], (1, n)))]
-    mapped(*args)
-    best = float("inf")
-    for _ in range(5):
-        t0 = time.perf_counter()
-        mapped(*args)
-        best = min(best, time.perf_counter() - t0)
-    return best / n * 1e6
+    """µs per ẋ of ``model`` at its default point, n stacked evaluations (gcc unless ``native`` is off)."""
+    cols = [np.zeros((1, n)), np.tile(model.default_state()[:, None], (1, n)),
+            np.tile(model.inputs()[:, None], (1, n)), np.tile(model.parameters()[:, None], (1, n))]
+    return us_per_evaluation(model.functions["xdot"], cols, n, compile=native)
 
 
 def _one_blade_mode(name: str):

@@ -279,6 +279,9 @@ def _with_geometry(tmp_path, geometry: str):
     ("  - {body: body, shape: sphere, radius: 0.3, size: [1, 1, 1]}\n", "size"),
     ("  - {body: body, shape: box, size: [1, 0, 1]}\n", "size"),
     ("  - {body: body, shape: sphere, radius: 0.1, position: nose}\n", "geometry[0].position"),
+    ("  - {body: body, shape: beam, radius: 0.01}\n", "end: a beam needs radius and end"),
+    ("  - {body: body, shape: beam, radius: 0.01, end: tail}\n", "geometry[0].end: body 'body' has no point 'tail'"),
+    ("  - {body: body, shape: disc, radius: 0.2, length: 1}\n", "length: not a dimension of a disc"),
 ])
 def test_bad_geometry_names_the_entry(tmp_path, geometry, message):
     with pytest.raises(SpecError, match=re.escape(message)):
@@ -303,3 +306,29 @@ def test_shapes_in_the_file_replace_the_inertia_box_and_animate_old_results(spin
     assert np.allclose(np.abs(cyl[:, 0]), 0.4, atol=1e-5)
     assert np.allclose(np.hypot(cyl[:, 1], cyl[:, 2]), 0.05, atol=1e-5)
     assert meshes[1]["color"] == "#888888"
+
+
+def test_a_beam_spans_its_two_ends_and_a_disc_lies_in_its_plane(tmp_path):
+    """A ``beam`` from a point (0.3, 0.2, −0.1) to (−0.1, 0.5, 0.2) m, half-side 0.02 m: its drawn
+    end faces are centred on the two given points and every vertex lies within the section's corner
+    distance √2 × 0.02 m of the segment between them. A ``disc`` of radius 0.4 m turned 90° about x:
+    every vertex at 0.4 m from its centre, in the body's x-z plane (its normal along body y)."""
+    from rotorlab.plots.animation import _shape_mesh
+    path = _with_geometry(tmp_path, "  - {body: body, shape: beam, radius: 0.02, position: [0.3, 0.2, -0.1],"
+                                    " end: [-0.1, 0.5, 0.2]}\n"
+                                    "  - {body: body, shape: disc, radius: 0.4, position: [0, 0, -0.2],"
+                                    " rotation: [{axis: x, angle_deg: 90}]}\n")
+    beam, disc = display_geometry(rotorlab.load_vehicle_spec(path))
+    a, b = np.array([0.3, 0.2, -0.1]), np.array([-0.1, 0.5, 0.2])
+    verts, faces = _shape_mesh(beam)
+    first, last = verts[faces[-2]], verts[faces[-1]]
+    np.testing.assert_allclose(sorted([first.mean(axis=0).tolist(), last.mean(axis=0).tolist()]),
+                               sorted([a.tolist(), b.tolist()]), atol=1e-12)
+    u = (b - a) / np.linalg.norm(b - a)
+    along = (verts - a) @ u
+    off_axis = np.linalg.norm((verts - a) - np.outer(along, u), axis=1)
+    assert along.min() > -1e-12 and along.max() < np.linalg.norm(b - a) + 1e-12
+    np.testing.assert_allclose(off_axis, np.sqrt(2) * 0.02, rtol=1e-12)
+    verts, _ = _shape_mesh(disc)
+    np.testing.assert_allclose(np.linalg.norm(verts - [0, 0, -0.2], axis=1), 0.4, rtol=1e-12)
+    np.testing.assert_allclose(verts[:, 1], 0.0, atol=1e-12)

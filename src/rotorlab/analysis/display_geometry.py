@@ -65,6 +65,15 @@ def _value(x, params: dict[str, float], inputs: dict[str, float]) -> float:
     return float(x)
 
 
+def _frame_along(direction: np.ndarray) -> np.ndarray:
+    """A rotation (columns: shape axes in body axes) whose x axis is ``direction``."""
+    x = direction / np.linalg.norm(direction)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    y = np.cross(helper, x)
+    y /= np.linalg.norm(y)
+    return np.column_stack([x, y, np.cross(x, y)])
+
+
 def display_geometry(spec: VehicleSpec, parameters: dict[str, float] | None = None,
                      inputs: dict[str, float] | None = None) -> list[Shape]:
     """The shapes of every body and rotor of ``spec`` (parameter values from ``parameters``,
@@ -76,11 +85,21 @@ def display_geometry(spec: VehicleSpec, parameters: dict[str, float] | None = No
     shapes: list[Shape] = []
     bodies = {b.name: b for b in spec.bodies}
     explicit = {g.body for g in spec.geometry}
+    def located(where) -> np.ndarray:
+        xyz = bodies[g.body].points[where] if isinstance(where, str) else where
+        return np.array([_value(c, params, ins) for c in xyz], float)
+
     for g in spec.geometry:           # shapes given in the description replace the inertia box
-        pos = bodies[g.body].points[g.position] if isinstance(g.position, str) else g.position
-        shapes.append(Shape(g.body, g.shape, tuple(_value(c, params, ins) for c in pos),
-                            tuple(map(tuple, rotation_matrix(g.rotation))), g.dimensions(), "description",
-                            g.color))
+        pos = located(g.position)
+        if g.shape == "beam":         # shape x along the beam from position to end, square section 2r
+            end = located(g.end)
+            length = float(np.linalg.norm(end - pos))
+            rot = _frame_along(end - pos)
+            shapes.append(Shape(g.body, "beam", tuple((pos + end) / 2), tuple(map(tuple, rot)),
+                                (length, 2.0 * g.radius, 2.0 * g.radius), "description", g.color))
+            continue
+        shapes.append(Shape(g.body, g.shape, tuple(pos), tuple(map(tuple, rotation_matrix(g.rotation))),
+                            g.dimensions(), "description", g.color))
     for b in spec.bodies:
         if b.name in explicit:
             continue

@@ -267,9 +267,11 @@ class VehicleSpec(BaseModel):
         for i, shape in enumerate(self.geometry):
             if shape.body not in bodies:
                 raise ValueError(f"geometry[{i}].body: unknown body {shape.body!r} (bodies: {sorted(bodies)})")
-            if isinstance(shape.position, str) and shape.position not in bodies[shape.body].points:
-                raise ValueError(f"geometry[{i}].position: body {shape.body!r} has no point {shape.position!r} "
-                                 f"(points: {sorted(bodies[shape.body].points)})")
+            for field_name in ("position", "end"):
+                where = getattr(shape, field_name)
+                if isinstance(where, str) and where not in bodies[shape.body].points:
+                    raise ValueError(f"geometry[{i}].{field_name}: body {shape.body!r} has no point {where!r} "
+                                     f"(points: {sorted(bodies[shape.body].points)})")
         for i, load in enumerate(self.loads):
             for b in load.bodies():
                 if b not in bodies:

@@ -115,21 +115,12 @@ def _mass_matrix_ops(model) -> int:
 
 def _compile(fn, label: str) -> dict:
     """First gcc compile of ``fn`` (code generation + gcc) and the optimisation flags used."""
-    from rotorlab.sim.compiled import compile_function, optimisation_flags
-    with tempfile.TemporaryDirectory() as tmp:
-        gen = ca.CodeGenerator("probe.c", {"with_header": False})
-        gen.add(fn)
-        cwd = os.getcwd()
-        try:
-            os.chdir(tmp)
-            gen.generate()
-        finally:
-            os.chdir(cwd)
-        size = Path(tmp, "probe.c").stat().st_size
+    from rotorlab.sim.compiled import compile_function, optimisation_flags, source_size
     t0 = time.perf_counter()
     native = compile_function(fn, label)
-    return {"compile_s": time.perf_counter() - t0, "native": native, "c_bytes": size,
-            "flags": " ".join(optimisation_flags(size))}
+    seconds = time.perf_counter() - t0
+    size = source_size(fn)                   # the generation compile_function just did (memoised)
+    return {"compile_s": seconds, "native": native, "c_bytes": size, "flags": " ".join(optimisation_flags(size))}
 
 
 def measure_model(kind: str, n: int, spec: VehicleSpec, mass_matrix: str, compile_: bool) -> dict:

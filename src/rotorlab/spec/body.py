@@ -6,7 +6,7 @@ from typing import Annotated, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator
 
-from .scalars import NAME_PATTERN, Scalar, Vec3
+from .scalars import NAME_PATTERN, Scalar, Vec3, require_positive
 
 __all__ = ["BodySpec", "InertiaSpec", "InertiaInput", "OptionalInertiaInput"]
 
@@ -80,8 +80,7 @@ class BodySpec(BaseModel):
     @field_validator("mass")
     @classmethod
     def _mass_positive(cls, value):
-        if isinstance(value, float) and not value > 0.0:
-            raise ValueError(f"mass must be > 0 kg, got {value!r}")
+        require_positive(value, "mass", "kg")
         return value
 
 

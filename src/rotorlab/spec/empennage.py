@@ -13,14 +13,9 @@ from typing import Literal, Union
 from pydantic import Field, model_validator
 
 from .loads import LoadSpecBase, RotorWakeSpec, register_load_spec
-from .scalars import Axis, Scalar, Vec3
+from .scalars import Axis, Scalar, Vec3, require_positive
 
 __all__ = ["RotorWakeSpec", "LiftingSurfaceLoadSpec"]
-
-
-def _positive(value, name: str, unit: str) -> None:
-    if isinstance(value, float) and not value > 0:
-        raise ValueError(f"{name} must be > 0{unit}, got {value}")
 
 
 @register_load_spec
@@ -65,18 +60,18 @@ class LiftingSurfaceLoadSpec(LoadSpecBase):
 
     @model_validator(mode="after")
     def _physical(self):
-        _positive(self.area, "area", " m^2")
+        require_positive(self.area, "area", "m^2")
         if self.lift_slope is None and self.aspect_ratio is None:
             raise ValueError("lifting_surface needs lift_slope or aspect_ratio")
         if self.lift_slope is not None:
-            _positive(self.lift_slope, "lift_slope", " 1/rad")
+            require_positive(self.lift_slope, "lift_slope", "1/rad")
         if self.aspect_ratio is not None:
-            _positive(self.aspect_ratio, "aspect_ratio", "")
-        _positive(self.stall_angle, "stall_angle", " rad")
+            require_positive(self.aspect_ratio, "aspect_ratio")
+        require_positive(self.stall_angle, "stall_angle", "rad")
         if isinstance(self.stall_angle, float) and self.stall_angle >= math.pi / 2:
             raise ValueError(f"stall_angle must be < pi/2 rad, got {self.stall_angle}")
-        _positive(self.oswald, "oswald", "")
-        _positive(self.section_lift_slope, "section_lift_slope", " 1/rad")
+        require_positive(self.oswald, "oswald")
+        require_positive(self.section_lift_slope, "section_lift_slope", "1/rad")
         for name in ("cd0", "cd90", "efficiency"):
             value = getattr(self, name)
             if isinstance(value, float) and value < 0:

@@ -12,7 +12,7 @@ from typing import Literal, Union
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .loads import LoadSpecBase, RotorWakeSpec, register_load_spec
-from .scalars import Scalar, Vec3
+from .scalars import Scalar, Vec3, require_positive
 
 __all__ = ["CoefficientSpec", "FuselageCoefficientsSpec", "FuselageAeroLoadSpec"]
 
@@ -112,9 +112,7 @@ class FuselageAeroLoadSpec(LoadSpecBase):
     @model_validator(mode="after")
     def _consistent(self):
         for name in ("reference_area", "reference_length"):
-            value = getattr(self, name)
-            if isinstance(value, float) and not value > 0:
-                raise ValueError(f"{name} must be > 0, got {value}")
+            require_positive(getattr(self, name), name)
         wrong = ("x", "y", "z") if self.axes == "wind" else ("drag", "side", "lift")
         for name in wrong:
             if getattr(self.coefficients, name) is not None:

@@ -17,7 +17,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
-from .scalars import NAME_PATTERN, Scalar, SymbolRef
+from .scalars import NAME_PATTERN, Scalar, SymbolRef, require_positive
 
 __all__ = ["AirfoilSpec", "SpanStation", "RotorSpec", "CoaxialSpec", "RotorPerformanceSpec", "WakeContraction",
            "WAKE_CONTRACTION_OPTIONS"]
@@ -60,8 +60,7 @@ class AirfoilSpec(BaseModel):
     @field_validator("lift_slope")
     @classmethod
     def _lift_slope_positive(cls, value):
-        if isinstance(value, float) and not value > 0:
-            raise ValueError(f"lift_slope must be > 0 1/rad, got {value!r}")
+        require_positive(value, "lift_slope", "1/rad")
         return value
 
 
@@ -115,8 +114,7 @@ class RotorSpec(BaseModel):
     @field_validator("radius")
     @classmethod
     def _radius_positive(cls, value):
-        if isinstance(value, float) and not value > 0:
-            raise ValueError(f"radius must be > 0 m, got {value!r}")
+        require_positive(value, "radius", "m")
         return value
 
     @field_validator("chord")

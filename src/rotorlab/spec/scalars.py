@@ -13,7 +13,7 @@ from typing import Annotated, Union
 
 from pydantic import AfterValidator, BeforeValidator
 
-__all__ = ["Scalar", "Vec3", "Axis", "NAME_PATTERN", "SymbolRef", "is_number", "unit_axis"]
+__all__ = ["Scalar", "Vec3", "Axis", "NAME_PATTERN", "SymbolRef", "is_number", "unit_axis", "require_positive"]
 
 
 class SymbolRef(str):
@@ -57,6 +57,12 @@ def _scalar(value):
 
 Scalar = Annotated[Union[float, str], BeforeValidator(_scalar), AfterValidator(_mark)]
 """A number, or the name of a parameter or input of the vehicle."""
+
+
+def require_positive(value, name: str, unit: str = "") -> None:
+    """ValueError unless a numeric scalar ``value`` is > 0 (a symbol name is checked once bound)."""
+    if isinstance(value, float) and not value > 0:
+        raise ValueError(f"{name} must be > 0{' ' + unit if unit else ''}, got {value!r}")
 
 
 def _vec3(value):
